@@ -1,0 +1,28 @@
+//! Forward model on the shipped cownose skeleton, 100 samples per cycle.
+use criterion::{criterion_group, criterion_main, Criterion};
+use raygait::kinematics::{evaluate, EvalOptions, Workspace};
+use raygait::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::Gait;
+use std::hint::black_box;
+use std::path::Path;
+
+fn bench(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/skeletons/cownose.csv");
+    let (skel, _) = read_skeleton(&path, SkeletonOptions::default()).expect("shipped skeleton");
+    let gait = Gait::from_degrees(1.45, 0.2, 0.2, 0.5, 0.0);
+    let mut ws = Workspace::uniform(&skel, 100, EvalOptions::default()).expect("workspace");
+    c.bench_function("simulate+strain cownose 100 samples", |b| {
+        b.iter(|| evaluate(black_box(&skel), &mut ws, black_box(&gait)).expect("evaluate"))
+    });
+    let opts = EvalOptions {
+        derivatives: true,
+        record: false,
+    };
+    let mut wsd = Workspace::uniform(&skel, 100, opts).expect("workspace");
+    c.bench_function("simulate+strain+derivatives cownose 100 samples", |b| {
+        b.iter(|| evaluate(black_box(&skel), &mut wsd, black_box(&gait)).expect("evaluate"))
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,129 @@
+//! Gait inputs of the kinematic model (Russo et al. 2015, eqs. 1-3).
+//!
+//! theta_rs(t) = s * theta_max * sin(r*Phi + s*Psi - omega*t) + s * delta,
+//! Phi = 2*pi*Nc/R, Psi = 2*pi*Ns/S. One cycle is omega*t in [0, 2*pi); the
+//! phase offset `phase` is in cycles, so sample phase tau (cycles) puts
+//! omega*t = 2*pi*(tau + phase).
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Number of gait inputs that carry derivatives: theta_max, Nc, Ns, delta, phase.
+pub const N_PARAMS: usize = 5;
+
+/// Names of the gait inputs, in derivative order.
+pub const PARAM_NAMES: [&str; N_PARAMS] = ["theta_max", "nc", "ns", "delta", "phase"];
+
+/// One gait. Angles in radians, phase in cycles.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Gait {
+    /// Amplitude of oscillation theta_max (rad).
+    pub theta_max: f64,
+    /// Chord-wise travelling wave number Nc.
+    pub nc: f64,
+    /// Span-wise travelling wave number Ns.
+    pub ns: f64,
+    /// Asymmetric shift delta (rad).
+    pub delta: f64,
+    /// Phase offset (cycles).
+    pub phase: f64,
+}
+
+impl Gait {
+    /// A gait from angles in degrees (the form files and the CLI use).
+    pub fn from_degrees(theta_max_deg: f64, nc: f64, ns: f64, delta_deg: f64, phase: f64) -> Self {
+        Gait {
+            theta_max: theta_max_deg.to_radians(),
+            nc,
+            ns,
+            delta: delta_deg.to_radians(),
+            phase,
+        }
+    }
+
+    /// The inputs as an array in derivative order.
+    pub fn to_array(&self) -> [f64; N_PARAMS] {
+        [self.theta_max, self.nc, self.ns, self.delta, self.phase]
+    }
+
+    /// A gait from an array in derivative order.
+    pub fn from_array(p: [f64; N_PARAMS]) -> Self {
+        Gait {
+            theta_max: p[0],
+            nc: p[1],
+            ns: p[2],
+            delta: p[3],
+            phase: p[4],
+        }
+    }
+
+    /// Refuses non-finite inputs and angles beyond 90 degrees.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in PARAM_NAMES.iter().zip(self.to_array()) {
+            if !v.is_finite() {
+                return Err(Error::setting(*name, format!("{v} is not a finite number")));
+            }
+        }
+        let right = std::f64::consts::FRAC_PI_2;
+        if self.theta_max.abs() > right || self.delta.abs() > right {
+            return Err(Error::setting(
+                "theta_max/delta",
+                "per-joint angles beyond 90 degrees are outside the model",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A gait in the units of files and reports (degrees).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaitDeg {
+    /// theta_max (deg).
+    pub theta_max_deg: f64,
+    /// Nc.
+    pub nc: f64,
+    /// Ns.
+    pub ns: f64,
+    /// delta (deg).
+    pub delta_deg: f64,
+    /// Phase offset (cycles).
+    #[serde(default)]
+    pub phase: f64,
+}
+
+impl From<GaitDeg> for Gait {
+    fn from(g: GaitDeg) -> Gait {
+        Gait::from_degrees(g.theta_max_deg, g.nc, g.ns, g.delta_deg, g.phase)
+    }
+}
+
+impl From<Gait> for GaitDeg {
+    fn from(g: Gait) -> GaitDeg {
+        GaitDeg {
+            theta_max_deg: g.theta_max.to_degrees(),
+            nc: g.nc,
+            ns: g.ns,
+            delta_deg: g.delta.to_degrees(),
+            phase: g.phase,
+        }
+    }
+}
+
+/// Table 1 of the paper: the cownose ray's inputs.
+pub const COWNOSE_TABLE1: GaitDeg = GaitDeg {
+    theta_max_deg: 1.45,
+    nc: 0.2,
+    ns: 0.2,
+    delta_deg: 0.5,
+    phase: 0.0,
+};
+
+/// Table 1 of the paper: the Atlantic stingray's inputs.
+pub const ATLANTIC_TABLE1: GaitDeg = GaitDeg {
+    theta_max_deg: 2.2,
+    nc: 1.2,
+    ns: 0.0,
+    delta_deg: 2.0,
+    phase: 0.0,
+};

@@ -1,0 +1,73 @@
+//! Shared test helpers.
+#![allow(dead_code)]
+
+use nalgebra::Point3;
+use raygait::skeleton::{read_skeleton, Skeleton, SkeletonOptions};
+use std::path::{Path, PathBuf};
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A shipped file, by path relative to the repository root.
+pub fn shipped(rel: &str) -> PathBuf {
+    root().join(rel)
+}
+
+/// A shipped skeleton.
+pub fn skeleton(name: &str) -> Skeleton {
+    let p = shipped(&format!("data/skeletons/{name}.csv"));
+    read_skeleton(&p, SkeletonOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0
+}
+
+/// A skeleton from chains given as (x, y) lists.
+pub fn chains(cs: &[&[(f64, f64)]]) -> Skeleton {
+    let c: Vec<Vec<Point3<f64>>> = cs
+        .iter()
+        .map(|c| c.iter().map(|&(x, y)| Point3::new(x, y, 0.0)).collect())
+        .collect();
+    Skeleton::from_chains(&c, Path::new("<test>")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A fresh, empty temporary folder for one test.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("raygait-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+/// Runs the raygait binary; returns (exit code, stdout, stderr).
+pub fn raygait(args: &[&str], cwd: Option<&Path>) -> (i32, String, String) {
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_raygait"));
+    cmd.args(args);
+    cmd.current_dir(cwd.map_or_else(root, Path::to_path_buf));
+    let out = cmd.output().expect("run raygait");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A deterministic pseudo-random stream (SplitMix64) for seeded test inputs.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+}
