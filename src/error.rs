@@ -190,6 +190,9 @@ pub enum InputError {
         /// The I/O reason.
         reason: String,
     },
+    /// A region file is inconsistent (polygons, limits, names).
+    #[error("{0}")]
+    Region(String),
     /// Anything else, stated in words.
     #[error("{0}")]
     Other(String),

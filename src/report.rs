@@ -7,6 +7,7 @@
 
 use crate::gait::{Gait, GaitDeg};
 use crate::kinematics::Workspace;
+use crate::regions::Verdict;
 use crate::skeleton::Skeleton;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -153,4 +154,59 @@ pub fn positions_csv(skel: &Skeleton, ws: &Workspace) -> String {
         }
     }
     out
+}
+
+/// The `simulate --json` object: the summary, plus the verdict keys
+/// (`feasible`, `exceed_area_fraction`, `regions`, ...) when regions are given.
+#[derive(Debug, Clone, Serialize)]
+pub struct SimulateJson<'a> {
+    /// The summary.
+    #[serde(flatten)]
+    pub summary: &'a SimulateSummary,
+    /// The verdict, when a region file was given.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub verdict: Option<&'a Verdict>,
+}
+
+impl Verdict {
+    /// A short human-readable verdict.
+    pub fn human(&self) -> String {
+        let mut out = format!(
+            "verdict at level k = {}: {} ({:.1}% of the fin area over its limit)",
+            self.level,
+            if self.feasible {
+                "FEASIBLE"
+            } else {
+                "NOT FEASIBLE"
+            },
+            100.0 * self.exceed_area_fraction
+        );
+        for r in &self.regions {
+            match (r.peak_strain, r.margin) {
+                (Some(p), Some(m)) => {
+                    let _ = write!(
+                        out,
+                        "\n  region {:>4}: limit {:6.2}%  peak {:6.2}%  margin {:+7.2}%  ({} of {} links over)",
+                        r.name,
+                        100.0 * r.limit,
+                        100.0 * p,
+                        100.0 * m,
+                        r.links_over,
+                        r.links
+                    );
+                }
+                _ => {
+                    let _ = write!(out, "\n  region {:>4}: no links", r.name);
+                }
+            }
+        }
+        if self.nearest_assigned_links > 0 {
+            let _ = write!(
+                out,
+                "\n  {} link(s) lie outside every region and were given to the nearest",
+                self.nearest_assigned_links
+            );
+        }
+        out
+    }
 }

@@ -1,0 +1,16 @@
+//! One module per command: its clap arguments and its handler.
+
+pub mod simulate;
+pub mod skeleton;
+
+use std::path::Path;
+use std::process::ExitCode;
+
+/// `raygait run PROBLEM`.
+pub fn run_problem(problem: &Path) -> anyhow::Result<ExitCode> {
+    let lp = raygait::problem::load_problem(problem)?;
+    for line in raygait::problem::run_problem(&lp)? {
+        println!("{line}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
