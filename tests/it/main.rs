@@ -4,3 +4,4 @@ mod common;
 mod core_cli;
 mod core_input;
 mod core_model;
+mod props;
