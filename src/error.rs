@@ -261,5 +261,27 @@ impl Error {
     }
 }
 
+/// An input error for a TOML document that failed to deserialize, with the
+/// line of the fault. serde loses the position inside internally tagged
+/// enums, so for an unknown field without a span the line is found by the
+/// field's name.
+pub fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
+    let msg = e.message().trim().to_string();
+    let line = e
+        .span()
+        .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
+        .or_else(|| {
+            let key = msg.strip_prefix("unknown field `")?.split('`').next()?;
+            text.lines()
+                .position(|l| {
+                    let l = l.trim_start();
+                    l.strip_prefix(key)
+                        .is_some_and(|rest| rest.trim_start().starts_with('='))
+                })
+                .map(|i| i + 1)
+        });
+    Error::input(file, line, InputError::Toml(msg))
+}
+
 /// Result with the library's error.
 pub type Result<T> = std::result::Result<T, Error>;

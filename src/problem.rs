@@ -5,7 +5,7 @@
 //! (default `out/<problem name>` beside the problem's folder's parent), each
 //! written atomically.
 
-use crate::error::{Error, InputError, Result};
+use crate::error::{toml_error, Error, InputError, Result};
 use crate::gait::{Gait, GaitDeg};
 use crate::io::write_atomic;
 use crate::kinematics::{evaluate, EvalOptions, Workspace};
@@ -107,12 +107,7 @@ impl LoadedProblem {
 
 /// Parses problem TOML text; `file` labels errors.
 pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
-    let problem: Problem = toml::from_str(text).map_err(|e| {
-        let line = e
-            .span()
-            .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-        Error::input(file, line, InputError::Toml(e.message().to_string()))
-    })?;
+    let problem: Problem = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
     Ok(LoadedProblem {
         problem,
         path: file.to_path_buf(),

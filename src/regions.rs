@@ -24,7 +24,7 @@
 //! n = 4
 //! ```
 
-use crate::error::{Error, InputError, Result};
+use crate::error::{toml_error, Error, InputError, Result};
 use crate::kinematics::Workspace;
 use crate::skeleton::Skeleton;
 use serde::{Deserialize, Serialize};
@@ -137,17 +137,10 @@ fn interior_point(poly: &[[f64; 2]]) -> Option<[f64; 2]> {
         .find(|&p| strictly_inside(poly, p))
 }
 
-fn toml_error(text: &str, file: &Path, e: toml::de::Error) -> Error {
-    let line = e
-        .span()
-        .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-    Error::input(file, line, InputError::Toml(e.message().trim().to_string()))
-}
-
 impl RegionSet {
     /// Parses and validates region TOML text; `file` labels errors.
     pub fn parse(text: &str, file: &Path) -> Result<RegionSet> {
-        let mut set: RegionSet = toml::from_str(text).map_err(|e| toml_error(text, file, e))?;
+        let mut set: RegionSet = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
         set.source = file.to_path_buf();
         set.validate()?;
         Ok(set)

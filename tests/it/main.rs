@@ -5,3 +5,4 @@ mod core_cli;
 mod core_input;
 mod core_model;
 mod props;
+mod robust;
