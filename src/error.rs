@@ -190,12 +190,128 @@ pub enum InputError {
         /// The I/O reason.
         reason: String,
     },
-    /// A region file is inconsistent (polygons, limits, names).
-    #[error("{0}")]
-    Region(String),
+    /// A key the file format does not know (often a misspelling).
+    #[error("unknown key `{key}`: allowed keys here are {allowed}")]
+    UnknownKey {
+        /// The key found.
+        key: String,
+        /// The keys allowed at that place.
+        allowed: String,
+    },
+    /// A region file defines no region.
+    #[error("the file defines no [[region]]: add at least one with name, polygon, mean, sd and n")]
+    NoRegions,
+    /// Two regions of one file share a name.
+    #[error("region `{name}` is defined twice: give each region its own name")]
+    DuplicateRegion {
+        /// The name.
+        name: String,
+    },
+    /// A region's polygon has no proper interior.
+    #[error("region `{region}`: degenerate polygon: {fault}")]
+    DegeneratePolygon {
+        /// The region.
+        region: String,
+        /// What is wrong with it.
+        fault: PolygonFault,
+    },
+    /// Two regions share area.
+    #[error("regions `{a}` and `{b}` overlap near (u, v) = ({u:.4}, {v:.4}): regions may share edges but not area")]
+    OverlappingRegions {
+        /// The region listed first.
+        a: String,
+        /// The region listed second.
+        b: String,
+        /// A point (u = x/span) inside both.
+        u: f64,
+        /// A point (v = (y - y_min)/chord) inside both.
+        v: f64,
+    },
+    /// A region's mean failure strain is not a positive fraction.
+    #[error("region `{region}`: mean failure strain {mean} must be a fraction in (0, 2] (e.g. 0.0989 for 9.89%, not 9.89)")]
+    RegionMean {
+        /// The region.
+        region: String,
+        /// The value found.
+        mean: f64,
+    },
+    /// A region's SD of the failure strain is negative or not finite.
+    #[error("region `{region}`: SD {sd} must be a finite fraction >= 0")]
+    RegionSd {
+        /// The region.
+        region: String,
+        /// The value found.
+        sd: f64,
+    },
+    /// A region has no tensile samples.
+    #[error("region `{region}`: n = 0: a limit needs at least one tensile sample")]
+    RegionSamples {
+        /// The region.
+        region: String,
+    },
+    /// No region contains any link of the skeleton.
+    #[error("the regions cover none of the fin (all {links} link midpoints lie outside every polygon): polygons are in u = x/span, v = (y - y_min)/chord, both 0..1")]
+    RegionsMissFin {
+        /// Links of the skeleton.
+        links: usize,
+    },
     /// Anything else, stated in words.
     #[error("{0}")]
     Other(String),
+}
+
+/// Why a polygon is degenerate. Edges and vertices are numbered from 1; edge
+/// i runs from vertex i to vertex i+1 (the last back to the first).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PolygonFault {
+    /// Fewer than 3 vertices.
+    TooFewVertices {
+        /// Vertices found.
+        vertices: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    NonFinite {
+        /// The vertex.
+        vertex: usize,
+    },
+    /// Two neighbouring vertices coincide (often the first repeated at the end).
+    RepeatedVertex {
+        /// The later vertex.
+        vertex: usize,
+        /// The vertex it repeats.
+        same_as: usize,
+    },
+    /// The vertices enclose no area (all on one line).
+    ZeroArea,
+    /// Two edges cross, touch or run along each other.
+    SelfIntersecting {
+        /// One edge.
+        edge_a: usize,
+        /// The other edge.
+        edge_b: usize,
+    },
+}
+
+impl fmt::Display for PolygonFault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PolygonFault::TooFewVertices { vertices } => {
+                write!(f, "{vertices} vertices, a polygon needs at least 3")
+            }
+            PolygonFault::NonFinite { vertex } => {
+                write!(f, "vertex {vertex} is not a finite (u, v) pair")
+            }
+            PolygonFault::RepeatedVertex { vertex, same_as } => write!(
+                f,
+                "vertex {vertex} repeats vertex {same_as}: list each corner once (the polygon closes itself)"
+            ),
+            PolygonFault::ZeroArea => write!(f, "zero area: the vertices lie on one line"),
+            PolygonFault::SelfIntersecting { edge_a, edge_b } => write!(
+                f,
+                "self-intersecting: edges {edge_a} and {edge_b} cross or touch; list the corners in order around the boundary"
+            ),
+        }
+    }
 }
 
 /// The library's error.

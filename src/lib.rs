@@ -19,9 +19,12 @@ pub mod problem;
 pub mod regions;
 pub mod report;
 pub mod skeleton;
+pub mod strainmap;
+pub mod swap;
 pub mod synth;
+pub mod vtk;
 
-pub use error::{Error, InputError, Result};
+pub use error::{Error, InputError, PolygonFault, Result};
 pub use gait::Gait;
 pub use kinematics::{evaluate, EvalOptions, Stations, Workspace};
 pub use skeleton::{Skeleton, SkeletonOptions};

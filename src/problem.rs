@@ -20,6 +20,8 @@ use std::path::{Path, PathBuf};
 pub enum Problem {
     /// One skeleton under one gait.
     Simulate(SimulateProblem),
+    /// Every skeleton under every species' inputs (see [`crate::swap`]).
+    Swap(crate::swap::SwapProblem),
 }
 
 /// `kind = "simulate"`: one skeleton under one gait.
@@ -131,6 +133,7 @@ pub fn load_problem(path: &Path) -> Result<LoadedProblem> {
 pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
     match &lp.problem {
         Problem::Simulate(p) => run_simulate(lp, p),
+        Problem::Swap(p) => crate::swap::run_swap(lp, p),
     }
 }
 

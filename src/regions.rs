@@ -6,7 +6,8 @@
 //! region as a polygon in normalized planform coordinates u = x/span,
 //! v = (y - y_min)/chord with the failure strain's mean, SD and sample count.
 //! A link belongs to the region containing its rest midpoint (the first one
-//! listed, on a shared edge); a link no region contains goes to the nearest.
+//! listed, on a shared edge); a link no region contains goes to the nearest
+//! (smallest distance to its boundary, in (u, v)) and is counted.
 //!
 //! A gait is feasible at level k when every link's peak strain is at most
 //! mean - k*SD of its region. A link's failure probability takes its
@@ -23,12 +24,20 @@
 //! sd = 0.026
 //! n = 4
 //! ```
+//!
+//! Refused, each with its own [`InputError`] naming the line: unknown keys,
+//! no regions, duplicate names, degenerate polygons ([`PolygonFault`]),
+//! overlapping polygons, mean outside (0, 2], SD < 0, n = 0; and, once a
+//! skeleton is given, a file whose polygons contain none of its links.
+//! Geometric tests use an absolute tolerance of 1e-12 in (u, v); overlaps
+//! thinner than 1e-7 are not detected.
 
-use crate::error::{Error, InputError, Result};
+use crate::error::{Error, InputError, PolygonFault, Result};
 use crate::kinematics::Workspace;
 use crate::skeleton::Skeleton;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use toml::Spanned;
 
 /// One region of a region file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,6 +70,43 @@ pub struct RegionSet {
     pub source: PathBuf,
 }
 
+/// The file as read, with the position of every value for error lines.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSet {
+    #[serde(default)]
+    species: String,
+    #[serde(default)]
+    region: Vec<RawRegion>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRegion {
+    name: Spanned<String>,
+    polygon: Spanned<Vec<[f64; 2]>>,
+    mean: Spanned<f64>,
+    sd: Spanned<f64>,
+    n: Spanned<u32>,
+}
+
+/// 1-based lines of one region's values (`None` when not read from text).
+#[derive(Debug, Clone, Copy, Default)]
+struct RegionLines {
+    name: Option<usize>,
+    polygon: Option<usize>,
+    mean: Option<usize>,
+    sd: Option<usize>,
+    n: Option<usize>,
+}
+
+const TOL: f64 = 1e-12;
+
+/// Largest accepted mean failure strain (200%). Connective tissue fails far
+/// below it, so a larger value is almost surely a percentage typed as a
+/// fraction (9.89 for 0.0989).
+pub const MAX_MEAN: f64 = 2.0;
+
 /// Twice the signed area of a polygon.
 fn twice_area(p: &[[f64; 2]]) -> f64 {
     (0..p.len())
@@ -79,13 +125,22 @@ fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 fn proper_crossing(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
     let (d1, d2) = (cross(a, b, c), cross(a, b, d));
     let (d3, d4) = (cross(c, d, a), cross(c, d, b));
-    let tol = 1e-12;
-    ((d1 > tol && d2 < -tol) || (d1 < -tol && d2 > tol))
-        && ((d3 > tol && d4 < -tol) || (d3 < -tol && d4 > tol))
+    ((d1 > TOL && d2 < -TOL) || (d1 < -TOL && d2 > TOL))
+        && ((d3 > TOL && d4 < -TOL) || (d3 < -TOL && d4 > TOL))
 }
 
-/// Distance from point p to segment ab.
-fn seg_dist(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+/// Whether segments ab and cd share any point (crossing, touching or
+/// running along each other).
+fn segments_meet(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool {
+    proper_crossing(a, b, c, d)
+        || seg_dist(a, c, d) <= TOL
+        || seg_dist(b, c, d) <= TOL
+        || seg_dist(c, a, b) <= TOL
+        || seg_dist(d, a, b) <= TOL
+}
+
+/// Parameter t of the point nearest p on segment ab, and its distance.
+fn seg_project(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64) {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let l2 = dx * dx + dy * dy;
     let t = if l2 > 0.0 {
@@ -93,7 +148,12 @@ fn seg_dist(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     } else {
         0.0
     };
-    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+    (t, (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy))
+}
+
+/// Distance from point p to segment ab.
+fn seg_dist(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    seg_project(p, a, b).1
 }
 
 /// Distance from p to the polygon's boundary.
@@ -103,15 +163,13 @@ fn boundary_dist(poly: &[[f64; 2]], p: [f64; 2]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// Whether p lies inside the polygon or on its boundary (even-odd rule).
+/// Whether p lies inside the polygon or on its boundary (even-odd rule,
+/// boundary within 1e-12).
 pub fn contains(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
-    if boundary_dist(poly, p) < 1e-12 {
-        return true;
-    }
-    strictly_inside(poly, p)
+    boundary_dist(poly, p) <= TOL || even_odd(poly, p)
 }
 
-fn strictly_inside(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
+fn even_odd(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
     let mut inside = false;
     let n = poly.len();
     for i in 0..n {
@@ -123,33 +181,181 @@ fn strictly_inside(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
             }
         }
     }
-    inside && boundary_dist(poly, p) > 1e-9
+    inside
 }
 
-/// A point strictly inside a simple polygon: the centroid of the first fan
-/// triangle (from vertex 0) whose centroid is inside.
-fn interior_point(poly: &[[f64; 2]]) -> Option<[f64; 2]> {
-    (1..poly.len() - 1)
-        .map(|i| {
-            let (a, b, c) = (poly[0], poly[i], poly[i + 1]);
-            [(a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0]
-        })
-        .find(|&p| strictly_inside(poly, p))
+/// Whether p lies inside the polygon, at least 1e-9 from its boundary.
+fn strictly_inside(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
+    even_odd(poly, p) && boundary_dist(poly, p) > 1e-9
+}
+
+/// Why `p` is not a simple polygon with area, if it is not.
+fn polygon_fault(p: &[[f64; 2]]) -> Option<PolygonFault> {
+    let n = p.len();
+    if n < 3 {
+        return Some(PolygonFault::TooFewVertices { vertices: n });
+    }
+    if let Some(i) = p
+        .iter()
+        .position(|v| !(v[0].is_finite() && v[1].is_finite()))
+    {
+        return Some(PolygonFault::NonFinite { vertex: i + 1 });
+    }
+    if let Some(i) = (0..n).find(|&i| {
+        let (a, b) = (p[(i + n - 1) % n], p[i]);
+        (a[0] - b[0]).hypot(a[1] - b[1]) <= TOL
+    }) {
+        return Some(if i == 0 {
+            PolygonFault::RepeatedVertex {
+                vertex: n,
+                same_as: 1,
+            }
+        } else {
+            PolygonFault::RepeatedVertex {
+                vertex: i + 1,
+                same_as: i,
+            }
+        });
+    }
+    let edge = |i: usize| (p[i], p[(i + 1) % n]);
+    for a in 0..n {
+        for b in a + 2..n {
+            if a == 0 && b == n - 1 {
+                continue;
+            }
+            let ((p0, p1), (q0, q1)) = (edge(a), edge(b));
+            if segments_meet(p0, p1, q0, q1) {
+                return Some(PolygonFault::SelfIntersecting {
+                    edge_a: a + 1,
+                    edge_b: b + 1,
+                });
+            }
+        }
+    }
+    if twice_area(p).abs() <= TOL {
+        return Some(PolygonFault::ZeroArea);
+    }
+    // Adjacent edges meet at their shared vertex by construction; they
+    // overlap only when the boundary turns straight back on itself.
+    for i in 0..n {
+        let (a, v, b) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
+        let (e0, e1) = ([v[0] - a[0], v[1] - a[1]], [b[0] - v[0], b[1] - v[1]]);
+        let straight = cross(a, v, b).abs() <= TOL * e0[0].hypot(e0[1]) * e1[0].hypot(e1[1]);
+        if straight && e0[0] * e1[0] + e0[1] * e1[1] < 0.0 {
+            return Some(PolygonFault::SelfIntersecting {
+                edge_a: if i == 0 { n } else { i },
+                edge_b: i + 1,
+            });
+        }
+    }
+    None
+}
+
+/// A point inside both simple polygons, if their interiors share area.
+///
+/// The boundary of a shared area consists of pieces of the two boundaries.
+/// Each edge of either polygon is split where the other polygon's boundary
+/// meets it; a point just beside the middle of every piece, on each side,
+/// is tested against both interiors, so every shared area wider than the
+/// offset is found.
+fn overlap_point(a: &[[f64; 2]], b: &[[f64; 2]]) -> Option<[f64; 2]> {
+    const OFFSET: f64 = 1e-7;
+    let probe = |p: &[[f64; 2]], q: &[[f64; 2]]| -> Option<[f64; 2]> {
+        for i in 0..p.len() {
+            let (e0, e1) = (p[i], p[(i + 1) % p.len()]);
+            let mut ts = vec![0.0, 1.0];
+            for j in 0..q.len() {
+                let (f0, f1) = (q[j], q[(j + 1) % q.len()]);
+                for v in [f0, f1] {
+                    let (t, d) = seg_project(v, e0, e1);
+                    if d <= TOL {
+                        ts.push(t);
+                    }
+                }
+                if proper_crossing(e0, e1, f0, f1) {
+                    let (d0, d1) = (cross(f0, f1, e0), cross(f0, f1, e1));
+                    ts.push(d0 / (d0 - d1));
+                }
+            }
+            ts.sort_by(f64::total_cmp);
+            let (dx, dy) = (e1[0] - e0[0], e1[1] - e0[1]);
+            let len = dx.hypot(dy);
+            let normal = [-dy / len * OFFSET, dx / len * OFFSET];
+            for w in ts.windows(2) {
+                let t = 0.5 * (w[0] + w[1]);
+                let m = [e0[0] + t * dx, e0[1] + t * dy];
+                for sign in [1.0, -1.0] {
+                    let c = [m[0] + sign * normal[0], m[1] + sign * normal[1]];
+                    if strictly_inside(p, c) && strictly_inside(q, c) {
+                        return Some(c);
+                    }
+                }
+            }
+        }
+        None
+    };
+    probe(a, b).or_else(|| probe(b, a))
+}
+
+/// The 1-based line of byte offset `at` in `text`.
+fn line_of(text: &str, at: usize) -> usize {
+    text[..at.min(text.len())].matches('\n').count() + 1
 }
 
 fn toml_error(text: &str, file: &Path, e: toml::de::Error) -> Error {
-    let line = e
-        .span()
-        .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-    Error::input(file, line, InputError::Toml(e.message().trim().to_string()))
+    let line = e.span().map(|s| line_of(text, s.start));
+    let msg = e.message().trim();
+    // serde words an unknown field as "unknown field `k`, expected ...".
+    let what = msg
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split_once('`'))
+        .map_or_else(
+            || InputError::Toml(msg.to_string()),
+            |(key, rest)| InputError::UnknownKey {
+                key: key.to_string(),
+                allowed: rest
+                    .trim_start_matches(',')
+                    .trim()
+                    .trim_start_matches("expected one of ")
+                    .trim_start_matches("expected ")
+                    .to_string(),
+            },
+        );
+    Error::input(file, line, what)
 }
 
 impl RegionSet {
     /// Parses and validates region TOML text; `file` labels errors.
     pub fn parse(text: &str, file: &Path) -> Result<RegionSet> {
-        let mut set: RegionSet = toml::from_str(text).map_err(|e| toml_error(text, file, e))?;
-        set.source = file.to_path_buf();
-        set.validate()?;
+        let raw: RawSet = toml::from_str(text).map_err(|e| toml_error(text, file, e))?;
+        let at = |s: std::ops::Range<usize>| Some(line_of(text, s.start));
+        let lines: Vec<RegionLines> = raw
+            .region
+            .iter()
+            .map(|r| RegionLines {
+                name: at(r.name.span()),
+                polygon: at(r.polygon.span()),
+                mean: at(r.mean.span()),
+                sd: at(r.sd.span()),
+                n: at(r.n.span()),
+            })
+            .collect();
+        let set = RegionSet {
+            species: raw.species,
+            regions: raw
+                .region
+                .into_iter()
+                .map(|r| Region {
+                    name: r.name.into_inner(),
+                    polygon: r.polygon.into_inner(),
+                    mean: r.mean.into_inner(),
+                    sd: r.sd.into_inner(),
+                    n: r.n.into_inner(),
+                })
+                .collect(),
+            source: file.to_path_buf(),
+        };
+        set.check(&lines)?;
         Ok(set)
     }
 
@@ -169,77 +375,60 @@ impl RegionSet {
         Ok(out)
     }
 
-    fn bad(&self, what: String) -> Error {
-        Error::input(&self.source, None, InputError::Region(what))
+    /// Refuses: no regions, duplicate names, mean outside (0, 2], SD < 0 or
+    /// not finite, n = 0, degenerate polygons (< 3 vertices, non-finite or
+    /// repeated vertices, zero area, self-intersecting), overlapping
+    /// polygons. Each fault is its own [`InputError`] variant.
+    pub fn validate(&self) -> Result<()> {
+        self.check(&[])
     }
 
-    /// Refuses: no regions, duplicate names, polygons with < 3 vertices,
-    /// non-finite or zero-area or self-intersecting polygons, overlapping
-    /// polygons, mean <= 0, SD < 0, n = 0.
-    pub fn validate(&self) -> Result<()> {
+    fn check(&self, lines: &[RegionLines]) -> Result<()> {
+        let bad = |line: Option<usize>, what| Error::input(&self.source, line, what);
         if self.regions.is_empty() {
-            return Err(self.bad("the file defines no [[region]]".into()));
+            return Err(bad(None, InputError::NoRegions));
         }
         for (i, r) in self.regions.iter().enumerate() {
-            let who = format!("region `{}`", r.name);
+            let at = lines.get(i).copied().unwrap_or_default();
+            let region = r.name.clone();
             if self.regions[..i].iter().any(|q| q.name == r.name) {
-                return Err(self.bad(format!(
-                    "{who} is defined twice: give each region its own name"
-                )));
+                return Err(bad(at.name, InputError::DuplicateRegion { name: region }));
             }
-            if !(r.mean.is_finite() && r.mean > 0.0) {
-                return Err(self.bad(format!(
-                    "{who}: mean failure strain {} must be a positive fraction (e.g. 0.099 for 9.9%)",
-                    r.mean
-                )));
+            if !(r.mean.is_finite() && r.mean > 0.0 && r.mean <= MAX_MEAN) {
+                return Err(bad(
+                    at.mean,
+                    InputError::RegionMean {
+                        region,
+                        mean: r.mean,
+                    },
+                ));
             }
             if !(r.sd.is_finite() && r.sd >= 0.0) {
-                return Err(self.bad(format!("{who}: SD {} must be >= 0", r.sd)));
+                return Err(bad(at.sd, InputError::RegionSd { region, sd: r.sd }));
             }
             if r.n == 0 {
-                return Err(self.bad(format!(
-                    "{who}: n = 0: a limit needs at least one tensile sample"
-                )));
+                return Err(bad(at.n, InputError::RegionSamples { region }));
             }
-            if r.mean > 10.0 {
-                return Err(self.bad(format!(
-                    "{who}: mean {} is over 1000%: strains are fractions, not percent",
-                    r.mean
-                )));
-            }
-            let p = &r.polygon;
-            if p.len() < 3 {
-                return Err(self.bad(format!(
-                    "{who}: degenerate polygon: {} vertices, need at least 3",
-                    p.len()
-                )));
-            }
-            if p.iter().flatten().any(|v| !v.is_finite()) {
-                return Err(self.bad(format!("{who}: polygon has a non-finite vertex")));
-            }
-            if twice_area(p).abs() < 1e-12 {
-                return Err(self.bad(format!("{who}: degenerate polygon: zero area")));
-            }
-            let n = p.len();
-            for a in 0..n {
-                for b in a + 1..n {
-                    if proper_crossing(p[a], p[(a + 1) % n], p[b], p[(b + 1) % n]) {
-                        return Err(self.bad(format!(
-                            "{who}: degenerate polygon: edges {} and {} cross (the polygon must be simple)",
-                            a + 1,
-                            b + 1
-                        )));
-                    }
-                }
+            if let Some(fault) = polygon_fault(&r.polygon) {
+                return Err(bad(
+                    at.polygon,
+                    InputError::DegeneratePolygon { region, fault },
+                ));
             }
         }
         for (i, a) in self.regions.iter().enumerate() {
-            for b in &self.regions[i + 1..] {
-                if overlap(&a.polygon, &b.polygon) {
-                    return Err(self.bad(format!(
-                        "regions `{}` and `{}` overlap: regions may share edges but not area",
-                        a.name, b.name
-                    )));
+            for (j, b) in self.regions.iter().enumerate().skip(i + 1) {
+                if let Some([u, v]) = overlap_point(&a.polygon, &b.polygon) {
+                    let line = lines.get(j).and_then(|l| l.polygon);
+                    return Err(bad(
+                        line,
+                        InputError::OverlappingRegions {
+                            a: a.name.clone(),
+                            b: b.name.clone(),
+                            u,
+                            v,
+                        },
+                    ));
                 }
             }
         }
@@ -247,21 +436,17 @@ impl RegionSet {
     }
 }
 
-/// Whether two simple polygons share interior area.
-fn overlap(a: &[[f64; 2]], b: &[[f64; 2]]) -> bool {
-    for i in 0..a.len() {
-        for j in 0..b.len() {
-            let (a0, a1) = (a[i], a[(i + 1) % a.len()]);
-            if proper_crossing(a0, a1, b[j], b[(j + 1) % b.len()]) {
-                return true;
-            }
-        }
-    }
-    let probe = |p: &[[f64; 2]], q: &[[f64; 2]]| {
-        interior_point(p).is_some_and(|c| strictly_inside(q, c))
-            || p.iter().any(|&v| strictly_inside(q, v))
-    };
-    probe(a, b) || probe(b, a)
+/// Rest midpoint of every link of `skel` in (u, v) = (x/span, (y - y_min)/chord).
+pub fn link_uv(skel: &Skeleton) -> Vec<[f64; 2]> {
+    skel.links()
+        .iter()
+        .map(|l| {
+            [
+                l.midpoint.x / skel.span(),
+                (l.midpoint.y - skel.y_min()) / skel.chord(),
+            ]
+        })
+        .collect()
 }
 
 /// Links of one skeleton assigned to the regions of one set.
@@ -275,15 +460,12 @@ pub struct Assignment {
 
 impl Assignment {
     /// Assigns every link of `skel` by its rest midpoint. Refuses a set that
-    /// contains none of the links.
+    /// contains none of the links ([`InputError::RegionsMissFin`]).
+    /// Precondition: `set` is validated (at least one region).
     pub fn new(skel: &Skeleton, set: &RegionSet) -> Result<Assignment> {
         let mut region_of = Vec::with_capacity(skel.links().len());
         let mut nearest_assigned = 0;
-        for l in skel.links() {
-            let p = [
-                l.midpoint.x / skel.span(),
-                (l.midpoint.y - skel.y_min()) / skel.chord(),
-            ];
+        for p in link_uv(skel) {
             let hit = set.regions.iter().position(|r| contains(&r.polygon, p));
             let idx = hit.unwrap_or_else(|| {
                 nearest_assigned += 1;
@@ -297,9 +479,12 @@ impl Assignment {
             region_of.push(idx);
         }
         if nearest_assigned == region_of.len() {
-            return Err(set.bad(
-                "the regions cover none of the fin: polygons are in u = x/span, v = (y - y_min)/chord, both 0..1"
-                    .into(),
+            return Err(Error::input(
+                &set.source,
+                None,
+                InputError::RegionsMissFin {
+                    links: region_of.len(),
+                },
             ));
         }
         Ok(Assignment {

@@ -7,7 +7,7 @@
 
 use crate::gait::{Gait, GaitDeg};
 use crate::kinematics::Workspace;
-use crate::regions::Verdict;
+use crate::regions::{Limits, RegionSet, Verdict};
 use crate::skeleton::Skeleton;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -139,6 +139,49 @@ pub fn links_csv(skel: &Skeleton, ws: &Workspace) -> String {
         );
     }
     out
+}
+
+/// The links table with region columns after the contract columns:
+/// `radial,joint,peak_strain,rest_length_mm,area_mm2,region,limit,share_of_limit,failure_probability`.
+/// `limit` is mean - k*SD of the link's region (fraction), `share_of_limit`
+/// peak strain / limit, `failure_probability` P(threshold < peak strain)
+/// with the threshold Normal(mean, SD). `limits` and `verdict` belong to
+/// `set` on `skel` with the gait of `ws`.
+pub fn links_csv_with_regions(
+    skel: &Skeleton,
+    ws: &Workspace,
+    set: &RegionSet,
+    limits: &Limits,
+    verdict: &Verdict,
+) -> String {
+    let mut out = String::from(
+        "radial,joint,peak_strain,rest_length_mm,area_mm2,region,limit,share_of_limit,failure_probability\n",
+    );
+    for (l, link) in skel.links().iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{}",
+            link.radial,
+            link.joint,
+            ws.peak_strain(l),
+            link.rest_length,
+            link.area,
+            csv_field(&set.regions[limits.region_of[l]].name),
+            limits.link[l],
+            verdict.link_share[l],
+            verdict.link_failure_probability[l]
+        );
+    }
+    out
+}
+
+/// A CSV field, quoted when it holds a comma, quote or line break.
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
 }
 
 /// The positions table `step,radial,joint,x,y,z` (mm); step k is phase k/N.

@@ -1,12 +1,15 @@
 //! `raygait simulate`: one gait on one skeleton.
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 use raygait::gait::Gait;
 use raygait::io::write_atomic;
 use raygait::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::regions::{Limits, RegionSet, Verdict};
-use raygait::report::{links_csv, positions_csv, SimulateJson, SimulateSummary};
+use raygait::report::{
+    links_csv, links_csv_with_regions, positions_csv, SimulateJson, SimulateSummary,
+};
 use raygait::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::strainmap::{ColorBy, DeformedFin, StrainMap, DEFORMED_PHASES};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -64,6 +67,38 @@ pub struct SimulateArgs {
         requires = "regions"
     )]
     level: f64,
+    /// Write the planform strain map to FILE_BASE.svg and FILE_BASE.png.
+    #[arg(long, value_name = "FILE_BASE")]
+    strain_map: Option<PathBuf>,
+    /// What colours the strain map: peak strain, or its share of the
+    /// regional limit (needs --regions).
+    #[arg(long, value_enum, default_value_t = ColorArg::Strain)]
+    color_by: ColorArg,
+    /// Write the fin deformed at phases 0, 1/3 and 2/3 of the cycle to
+    /// FILE_BASE.svg and FILE_BASE.png.
+    #[arg(long, value_name = "FILE_BASE")]
+    deformed: Option<PathBuf>,
+    /// Write a VTK time series for ParaView into DIR (fin.pvd plus one .vtp
+    /// per sample, strain as cell data on the links).
+    #[arg(long, value_name = "DIR")]
+    vtk: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ColorArg {
+    /// Peak strain (percent).
+    Strain,
+    /// Peak strain / regional limit.
+    Share,
+}
+
+impl From<ColorArg> for ColorBy {
+    fn from(c: ColorArg) -> ColorBy {
+        match c {
+            ColorArg::Strain => ColorBy::Strain,
+            ColorArg::Share => ColorBy::Share,
+        }
+    }
 }
 
 /// Reads the skeleton named by the arguments, printing any warnings.
@@ -84,36 +119,74 @@ pub fn load(a: &SkeletonInput) -> anyhow::Result<(raygait::Skeleton, Vec<String>
 pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let (skel, _) = load(&a.input)?;
     let gait = Gait::from_degrees(a.theta_max, a.nc, a.ns, a.delta, a.phase);
+    let color_by = ColorBy::from(a.color_by);
+    if color_by == ColorBy::Share && a.regions.is_none() {
+        anyhow::bail!("--color-by share colours by strain / regional limit: give --regions FILE");
+    }
     let opts = EvalOptions {
         derivatives: false,
-        record: a.positions_csv.is_some(),
+        record: a.positions_csv.is_some() || a.vtk.is_some(),
     };
     let mut ws = Workspace::uniform(&skel, a.steps, opts)?;
     evaluate(&skel, &mut ws, &gait)?;
     let summary = SimulateSummary::new(&skel, &ws, &gait);
-    let verdict = match &a.regions {
+    let regions = match &a.regions {
         Some(path) => {
             let set = RegionSet::read(path)?;
             let limits = Limits::new(&skel, &set, a.level)?;
-            Some(Verdict::new(&skel, &ws, &set, &limits))
+            let verdict = Verdict::new(&skel, &ws, &set, &limits);
+            Some((set, limits, verdict))
         }
         None => None,
     };
     if let Some(p) = &a.links_csv {
-        write_atomic(p, links_csv(&skel, &ws).as_bytes())?;
+        let text = match &regions {
+            Some((set, limits, verdict)) => {
+                links_csv_with_regions(&skel, &ws, set, limits, verdict)
+            }
+            None => links_csv(&skel, &ws),
+        };
+        write_atomic(p, text.as_bytes())?;
     }
     if let Some(p) = &a.positions_csv {
         write_atomic(p, positions_csv(&skel, &ws).as_bytes())?;
     }
+    let name = a
+        .input
+        .skeleton
+        .file_stem()
+        .map_or_else(|| "fin".into(), |s| s.to_string_lossy().into_owned());
+    let inputs = format!(
+        "theta_max {} deg, Nc {}, Ns {}, delta {} deg",
+        a.theta_max, a.nc, a.ns, a.delta
+    );
+    if let Some(base) = &a.strain_map {
+        let map = StrainMap::new(
+            &skel,
+            &ws,
+            regions.as_ref().map(|(s, l, _)| (s, l)),
+            color_by,
+            &format!("{name}: {inputs}"),
+        )?;
+        map.save(base)?;
+    }
+    if let Some(base) = &a.deformed {
+        let fin = DeformedFin::new(&skel, &gait, &DEFORMED_PHASES, &format!("{name}: {inputs}"))?;
+        fin.save(base)?;
+    }
+    if let Some(dir) = &a.vtk {
+        raygait::vtk::write_series(dir, &skel, &ws, regions.as_ref().map(|(_, l, _)| l))?;
+    }
+    let verdict = regions.as_ref().map(|(_, _, v)| v);
     if a.json {
         let json = SimulateJson {
             summary: &summary,
-            verdict: verdict.as_ref(),
+            verdict,
         };
         println!("{}", serde_json::to_string_pretty(&json)?);
     } else {
         println!("{}", summary.human());
-        if let Some(v) = &verdict {
+        if let Some(v) = verdict {
             println!("{}", v.human());
         }
     }

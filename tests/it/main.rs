@@ -4,3 +4,6 @@ mod common;
 mod core_cli;
 mod core_input;
 mod core_model;
+mod pictures;
+mod regions;
+mod swap;

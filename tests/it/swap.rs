@@ -1,0 +1,133 @@
+//! The swap study problem kind and the shipped problems/paper/swap.toml.
+
+use crate::common::{raygait, shipped, skeleton, temp_dir};
+use raygait::gait::{ATLANTIC_TABLE1, COWNOSE_TABLE1};
+use raygait::problem::{load_problem, Problem};
+use raygait::regions::{Limits, RegionSet, Verdict};
+use raygait::{evaluate, EvalOptions, Gait, Workspace};
+
+fn problem_text(steps: usize, extra: &str) -> String {
+    let p = |rel: &str| format!("{:?}", shipped(rel).to_str().unwrap());
+    format!(
+        "kind = \"swap\"\nsteps = {steps}\noutput_dir = \"out\"\n\
+         [[skeleton]]\nname = \"cownose\"\nskeleton = {}\nregions = {}\n\
+         [[skeleton]]\nname = \"atlantic\"\nskeleton = {}\nregions = {}\n\
+         [[inputs]]\nname = \"cownose\"\ngait = {{ theta_max_deg = 1.45, nc = 0.2, ns = 0.2, delta_deg = 0.5 }}\n\
+         [[inputs]]\nname = \"atlantic\"\ngait = {{ theta_max_deg = 2.2, nc = 1.2, ns = 0.0, delta_deg = 2.0 }}\n\
+         [[paper]]\nskeleton = \"cownose\"\ninputs = \"atlantic\"\nreports = \"about 34% of the fin over\"\n{extra}",
+        p("data/skeletons/cownose.csv"),
+        p("data/regions/cownose.toml"),
+        p("data/skeletons/atlantic.csv"),
+        p("data/regions/atlantic.toml"),
+    )
+}
+
+#[test]
+fn swap_study_writes_its_table_and_a_strain_map_per_run() {
+    let dir = temp_dir("swap");
+    let problem = dir.join("swap.toml");
+    std::fs::write(&problem, problem_text(20, "")).expect("write problem");
+    let (code, out, err) = raygait(&["run", problem.to_str().unwrap()], None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("| skeleton | inputs |"), "{out}");
+    let out_dir = dir.join("out");
+    let csv = std::fs::read_to_string(out_dir.join("swap.csv")).expect("swap.csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4, "two skeletons times two inputs");
+    let md = std::fs::read_to_string(out_dir.join("swap.md")).expect("swap.md");
+    assert_eq!(md.lines().count(), 2 + 4);
+    assert!(
+        md.contains("about 34% of the fin over"),
+        "the paper's figure is beside ours"
+    );
+
+    let inputs = [
+        ("cownose", Gait::from(COWNOSE_TABLE1)),
+        ("atlantic", Gait::from(ATLANTIC_TABLE1)),
+    ];
+    for row in &rows {
+        let (sk, inp) = (row[col("skeleton")], row[col("inputs")]);
+        let skel = skeleton(sk);
+        let set = RegionSet::read(&shipped(&format!("data/regions/{sk}.toml"))).expect("regions");
+        let limits = Limits::new(&skel, &set, 0.0).expect("limits");
+        let gait = inputs.iter().find(|(n, _)| *n == inp).expect("inputs").1;
+        let mut ws = Workspace::uniform(&skel, 20, EvalOptions::default()).expect("ws");
+        evaluate(&skel, &mut ws, &gait).expect("eval");
+        let v = Verdict::new(&skel, &ws, &set, &limits);
+        let num = |c: &str| row[col(c)].parse::<f64>().expect(c);
+        assert_eq!(num("peak_strain"), ws.max_peak_strain(), "{sk}/{inp}");
+        assert_eq!(
+            num("exceed_area_fraction"),
+            v.exceed_area_fraction,
+            "{sk}/{inp}"
+        );
+        assert_eq!(row[col("feasible")], v.feasible.to_string());
+        let below: f64 = skel
+            .links()
+            .iter()
+            .enumerate()
+            .filter(|(l, _)| ws.peak_strain(*l) < 0.05)
+            .map(|(_, k)| k.area)
+            .sum::<f64>()
+            / skel.links().iter().map(|k| k.area).sum::<f64>();
+        assert!((num("area_below_5pct") - below).abs() < 1e-12);
+        let stem = format!("map_{sk}_{inp}");
+        for ext in ["svg", "png"] {
+            let f = out_dir.join(format!("{stem}.{ext}"));
+            assert!(
+                std::fs::metadata(&f)
+                    .map(|m| m.len() > 1000)
+                    .unwrap_or(false),
+                "{} written",
+                f.display()
+            );
+        }
+        assert!(out_dir.join(format!("links_{sk}_{inp}.csv")).is_file());
+    }
+}
+
+#[test]
+fn swap_refuses_a_paper_entry_for_an_unknown_pair() {
+    let dir = temp_dir("swap-bad");
+    let problem = dir.join("swap.toml");
+    let extra = "[[paper]]\nskeleton = \"skate\"\ninputs = \"cownose\"\nreports = \"x\"\n";
+    std::fs::write(&problem, problem_text(10, extra)).expect("write problem");
+    let (code, _, err) = raygait(&["run", problem.to_str().unwrap()], None);
+    assert_eq!(code, 1);
+    assert!(err.contains("`skate`"), "{err}");
+    assert!(!dir.join("out/swap.csv").exists());
+}
+
+#[test]
+fn the_shipped_swap_problem_runs_both_skeletons_under_both_table1_inputs() {
+    let lp = load_problem(&shipped("problems/paper/swap.toml")).expect("problem");
+    let Problem::Swap(p) = &lp.problem else {
+        panic!("a swap problem");
+    };
+    let names: Vec<&str> = p.skeletons.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["cownose", "atlantic"]);
+    for s in &p.skeletons {
+        assert_eq!(
+            lp.resolve(&s.skeleton).canonicalize().expect("skeleton"),
+            shipped(&format!("data/skeletons/{}.csv", s.name))
+                .canonicalize()
+                .expect("shipped")
+        );
+        assert_eq!(
+            lp.resolve(&s.regions).canonicalize().expect("regions"),
+            shipped(&format!("data/regions/{}.toml", s.name))
+                .canonicalize()
+                .expect("shipped")
+        );
+    }
+    let gaits: Vec<_> = p.inputs.iter().map(|i| (i.name.as_str(), i.gait)).collect();
+    assert_eq!(
+        gaits,
+        [("cownose", COWNOSE_TABLE1), ("atlantic", ATLANTIC_TABLE1)]
+    );
+    assert_eq!(p.level, 0.0);
+    assert_eq!(p.paper.len(), 4, "the paper's statement for every pair");
+}
