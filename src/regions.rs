@@ -607,7 +607,9 @@ pub struct Verdict {
 }
 
 impl Verdict {
-    /// The verdict of the gait evaluated in `ws` on `skel`.
+    /// The verdict of the gait evaluated in `ws` on `skel`. Precondition:
+    /// `limits` were built by [`Limits::new`] from `skel` and `set` (one limit
+    /// per link, one per region).
     pub fn new(skel: &Skeleton, ws: &Workspace, set: &RegionSet, limits: &Limits) -> Verdict {
         let links = skel.links();
         let mut regions: Vec<RegionVerdict> = set

@@ -49,7 +49,8 @@ pub struct SimulateArgs {
     /// Print one JSON object instead of the human summary.
     #[arg(long)]
     json: bool,
-    /// Write `radial,joint,peak_strain,rest_length_mm,area_mm2`.
+    /// Write `radial,joint,peak_strain,rest_length_mm,area_mm2`; with
+    /// --regions also `region,limit,share_of_limit,failure_probability`.
     #[arg(long)]
     links_csv: Option<PathBuf>,
     /// Write `step,radial,joint,x,y,z`.
