@@ -143,7 +143,7 @@ fn run_refuses_unknown_keys_and_missing_files() {
     std::fs::write(&p, "kind = \"simulate\"\nskeleton = \"a.csv\"\ncolour = 3\n[gait]\ntheta_max_deg = 1\nnc = 0\nns = 0\ndelta_deg = 0\n").unwrap();
     let (code, _, err) = raygait(&["run", p.to_str().unwrap()], None);
     assert_eq!(code, 1);
-    assert!(err.contains("unknown field `colour`"), "{err}");
+    assert!(err.contains("unknown key `colour`"), "{err}");
     let p = dir.join("missing.toml");
     std::fs::write(&p, "kind = \"simulate\"\nskeleton = \"nowhere.csv\"\n[gait]\ntheta_max_deg = 1\nnc = 0\nns = 0\ndelta_deg = 0\n").unwrap();
     let (code, _, err) = raygait(&["run", p.to_str().unwrap()], None);

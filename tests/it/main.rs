@@ -4,5 +4,8 @@ mod common;
 mod core_cli;
 mod core_input;
 mod core_model;
+mod pictures;
 mod props;
+mod regions;
 mod robust;
+mod swap;

@@ -18,7 +18,7 @@ fn problem_error(name: &str) -> (InputError, String) {
 fn problem_with_an_unknown_key_is_refused_naming_the_key_and_line() {
     let (e, msg) = problem_error("problem_unknown_key.toml");
     assert!(
-        matches!(e, InputError::Toml(ref m) if m.contains("unknown field `colour`")),
+        matches!(e, InputError::UnknownKey { ref key, .. } if key == "colour"),
         "{e:?}"
     );
     assert!(msg.contains("problem_unknown_key.toml:3:"), "{msg}");
