@@ -193,6 +193,115 @@ pub enum InputError {
     /// A region file is inconsistent (polygons, limits, names).
     #[error("{0}")]
     Region(String),
+    /// A tensile record's header lacks a column the analysis needs.
+    #[error("no {column} column in the header `{header}`: name the columns time, load and extensometer displacement, with units, e.g. `time_s,load_N,displacement_mm`")]
+    MissingColumn {
+        /// The role missing (`time`, `load`, `displacement`).
+        column: String,
+        /// The header found.
+        header: String,
+    },
+    /// More than one header column could serve one role.
+    #[error("columns {candidates} could each be the {column} column: rename all but one (a crosshead column is skipped by name)")]
+    AmbiguousColumn {
+        /// The role.
+        column: String,
+        /// The candidate headers, quoted and comma-separated.
+        candidates: String,
+    },
+    /// A header column names a unit raygait does not convert.
+    #[error("column `{column}`: unit `{unit}` is not understood; use one of {allowed}")]
+    UnknownUnit {
+        /// The header cell.
+        column: String,
+        /// The unit found.
+        unit: String,
+        /// The units accepted for that column.
+        allowed: String,
+    },
+    /// Time does not increase from one row to the next.
+    #[error("time {time} s is not after {previous} s on line {previous_line}: rows must be in recording order with strictly increasing time")]
+    TimeNotIncreasing {
+        /// Time on this row (s).
+        time: f64,
+        /// Time on the previous row (s).
+        previous: f64,
+        /// Line of the previous row.
+        previous_line: usize,
+    },
+    /// The load never rises above zero.
+    #[error("the load never rises above zero (largest {largest} N): check the load column and its sign (tension positive)")]
+    NoPeakLoad {
+        /// The largest load (N).
+        largest: f64,
+    },
+    /// The load never drops to the failure fraction of its peak.
+    #[error("the load never drops to {percent}% of its peak {peak} N (line {peak_line}): after the peak it falls only to {lowest} N ({lowest_percent:.1}% of the peak) by the last row; the test stopped before failure: record until the tissue fails, or leave this sample out")]
+    NoFailure {
+        /// The failure fraction, percent (40).
+        percent: f64,
+        /// Peak load (N).
+        peak: f64,
+        /// Line of the peak.
+        peak_line: usize,
+        /// Lowest load after the peak (N).
+        lowest: f64,
+        /// That load as a percentage of the peak.
+        lowest_percent: f64,
+    },
+    /// A record has too few rows to find a peak and a failure.
+    #[error("the record has {rows} data row(s): a tensile test needs at least {min}")]
+    TooFewRows {
+        /// Data rows found.
+        rows: usize,
+        /// Rows needed.
+        min: usize,
+    },
+    /// A sample lacks one of its descriptors (gauge length, species, fin, site).
+    #[error("the sample has no `{key}`: give it in the record's header (`# {key}: ...`) or in a `samples.toml` entry for this file")]
+    MissingMetadata {
+        /// The key missing.
+        key: String,
+    },
+    /// A sidecar entry and the record's own header disagree (reported at the
+    /// sidecar's line).
+    #[error("`{key}` is `{sidecar}` here but `{header}` in the header of the record this entry names (its line {header_line}): make them agree or give it in one place only")]
+    MetadataConflict {
+        /// The key.
+        key: String,
+        /// Value in the record's header.
+        header: String,
+        /// 1-based line of that value in the record.
+        header_line: usize,
+        /// Value in the sidecar.
+        sidecar: String,
+    },
+    /// A sample names a site its species' sites file does not define.
+    #[error("site `{site}` is not in {sites_file}, the sites file of the sample's species (its sites: {known}): fix the sample's site or add the site")]
+    UnknownSite {
+        /// The site named by the sample.
+        site: String,
+        /// The sites file of the sample's species.
+        sites_file: String,
+        /// The sites it defines.
+        known: String,
+    },
+    /// Samples of a species that no sites file describes.
+    #[error("species `{species}` has no sites file (sites files are given for: {known}): pass its SITES.toml with --sites, or leave its records out")]
+    UnknownSpecies {
+        /// The species.
+        species: String,
+        /// Species with a sites file.
+        known: String,
+    },
+    /// A radial of a flat/deformed pair is missing or does not match.
+    #[error("radial {radial}: {what}")]
+    RadialMismatch {
+        /// Radial number.
+        radial: u32,
+        /// What is wrong and what would fix it.
+        what: String,
+    },
     /// Anything else, stated in words.
     #[error("{0}")]
     Other(String),

@@ -18,8 +18,10 @@ pub mod plot;
 pub mod problem;
 pub mod regions;
 pub mod report;
+pub mod rigidity;
 pub mod skeleton;
 pub mod synth;
+pub mod tensile;
 
 pub use error::{Error, InputError, Result};
 pub use gait::Gait;

@@ -33,6 +33,12 @@ enum Command {
     /// Skeleton tools: generate synthetic skeletons, describe a skeleton.
     #[command(subcommand)]
     Skeleton(cli::skeleton::SkeletonCmd),
+    /// Tensile tests of the cross-bracing to regional failure limits (a
+    /// region file), with the paper's t-test and ANOVA.
+    Limits(cli::limits::LimitsArgs),
+    /// Check the rigid-segment / hinge-joint model on a radial scanned flat
+    /// and deformed.
+    Rigidity(cli::rigidity::RigidityArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +47,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Run { problem } => cli::run_problem(&problem),
         Command::Skeleton(c) => cli::skeleton::run(c),
+        Command::Limits(a) => cli::limits::run(a),
+        Command::Rigidity(a) => cli::rigidity::run(a),
     };
     match result {
         Ok(code) => code,

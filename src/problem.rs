@@ -20,6 +20,34 @@ use std::path::{Path, PathBuf};
 pub enum Problem {
     /// One skeleton under one gait.
     Simulate(SimulateProblem),
+    /// Tensile records to regional failure limits.
+    Limits(LimitsProblem),
+}
+
+/// `kind = "limits"`: tensile records to regional failure limits (see
+/// [`crate::tensile`]). Writes `regions.toml` (one `regions_<species>.toml`
+/// per species when there are several), `limits.json`, `samples.csv` and
+/// the figures to `output_dir`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsProblem {
+    /// Free text shown in reports.
+    #[serde(default)]
+    pub title: String,
+    /// Folders and files of tensile records (as `raygait limits --tests`).
+    pub tests: Vec<PathBuf>,
+    /// One sites file per species.
+    pub sites: Vec<PathBuf>,
+    /// Output folder.
+    #[serde(default)]
+    pub output_dir: Option<PathBuf>,
+    /// Draw the figures (default true).
+    #[serde(default = "default_true")]
+    pub plots: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 /// `kind = "simulate"`: one skeleton under one gait.
@@ -131,7 +159,63 @@ pub fn load_problem(path: &Path) -> Result<LoadedProblem> {
 pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
     match &lp.problem {
         Problem::Simulate(p) => run_simulate(lp, p),
+        Problem::Limits(p) => run_limits(lp, p),
     }
+}
+
+fn run_limits(lp: &LoadedProblem, p: &LimitsProblem) -> Result<Vec<String>> {
+    let resolve_all = |item: &str, list: &[PathBuf]| -> Result<Vec<PathBuf>> {
+        if list.is_empty() {
+            return Err(Error::input(
+                &lp.path,
+                None,
+                InputError::OutOfRange {
+                    item: item.into(),
+                    value: "[]".into(),
+                    reason: "name at least one path".into(),
+                },
+            ));
+        }
+        list.iter()
+            .map(|q| {
+                let full = lp.resolve(q);
+                if full.exists() {
+                    Ok(full)
+                } else {
+                    Err(Error::input(
+                        &lp.path,
+                        None,
+                        InputError::MissingFile {
+                            item: item.into(),
+                            target: full.display().to_string(),
+                            reason: "no such file or folder".into(),
+                        },
+                    ))
+                }
+            })
+            .collect()
+    };
+    let tests = resolve_all("tests", &p.tests)?;
+    let sites = resolve_all("sites", &p.sites)?;
+    let dir = lp.output_dir(&p.output_dir);
+    let out = crate::tensile::LimitsOutput {
+        regions: dir.join("regions.toml"),
+        plots: p.plots.then(|| dir.clone()),
+        samples_csv: Some(dir.join("samples.csv")),
+        json: Some(dir.join("limits.json")),
+    };
+    let outcome = crate::tensile::run_limits(&tests, &sites, &out)?;
+    let mut lines = Vec::new();
+    if !p.title.is_empty() {
+        lines.push(p.title.clone());
+    }
+    lines.push(outcome.analysis.report.human());
+    lines.push(format!(
+        "wrote {} ({} files)",
+        dir.display(),
+        outcome.written.len()
+    ));
+    Ok(lines)
 }
 
 fn run_simulate(lp: &LoadedProblem, p: &SimulateProblem) -> Result<Vec<String>> {
