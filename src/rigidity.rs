@@ -375,15 +375,44 @@ pub struct RigidityReport {
     pub warnings: Vec<String>,
 }
 
-/// Checks one radial: `flat` and `deformed` joints 0..=n (mm, as digitized).
-/// `Err` names the first zero-length segment of the flat scan.
+/// Why a flat/deformed pair cannot be checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PairFault {
+    /// The scans hold different numbers of joints (or fewer than two).
+    JointCount {
+        /// Joints of the flat scan.
+        flat: usize,
+        /// Joints of the deformed scan.
+        deformed: usize,
+    },
+    /// This segment (1-based) of the flat scan has zero planar length.
+    ZeroSegment(usize),
+    /// A coordinate is not finite.
+    NonFinite,
+}
+
+/// Checks one radial: `flat` and `deformed` joints 0..=n (mm, as digitized,
+/// the same joints in the same order).
 pub fn check_radial(
     radial: u32,
     flat: &[Point3<f64>],
     deformed: &[Point3<f64>],
     opts: &RigidityOptions,
-) -> std::result::Result<RadialReport, usize> {
-    let chain = Chain::from_joints(flat)?;
+) -> std::result::Result<RadialReport, PairFault> {
+    if flat.len() != deformed.len() || flat.len() < 2 {
+        return Err(PairFault::JointCount {
+            flat: flat.len(),
+            deformed: deformed.len(),
+        });
+    }
+    if flat
+        .iter()
+        .chain(deformed)
+        .any(|p| !p.coords.iter().all(|c| c.is_finite()))
+    {
+        return Err(PairFault::NonFinite);
+    }
+    let chain = Chain::from_joints(flat).map_err(PairFault::ZeroSegment)?;
     let n = chain.segments();
     let origin = deformed[0].coords;
     let target: Vec<Point3<f64>> = deformed.iter().map(|p| p - origin).collect();
@@ -604,8 +633,8 @@ pub fn check_files(
         }
         let fp: Vec<Point3<f64>> = f.iter().map(|j| j.position).collect();
         let dp: Vec<Point3<f64>> = d.iter().map(|j| j.position).collect();
-        let rep = check_radial(r, &fp, &dp, opts).map_err(|s| {
-            Error::input(
+        let rep = check_radial(r, &fp, &dp, opts).map_err(|fault| match fault {
+            PairFault::ZeroSegment(s) => Error::input(
                 flat,
                 Some(f[s].line),
                 InputError::ZeroSegment {
@@ -614,7 +643,16 @@ pub fn check_files(
                     a: s as u32 - 1,
                     b: s as u32,
                 },
-            )
+            ),
+            // Both tables were parsed finite and their lengths compared above.
+            other => Error::input(
+                deformed,
+                None,
+                InputError::RadialMismatch {
+                    radial: r,
+                    what: format!("{other:?}"),
+                },
+            ),
         })?;
         if rep.flat_max_dz_mm > 0.02 * rep.radial_length_mm {
             warnings.push(format!(

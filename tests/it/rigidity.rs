@@ -7,7 +7,9 @@ use nalgebra::{Point3, Rotation3, Vector3};
 use raygait::error::InputError;
 use raygait::gait::Gait;
 use raygait::kinematics::{evaluate, EvalOptions, Workspace};
-use raygait::rigidity::{check_files, check_radial, Align, Chain, FitStatus, RigidityOptions};
+use raygait::rigidity::{
+    check_files, check_radial, Align, Chain, FitStatus, PairFault, RigidityOptions,
+};
 use std::path::{Path, PathBuf};
 
 /// A random flat radial of `n` segments: lengths 5-15 mm, transverse
@@ -257,6 +259,14 @@ fn mismatched_scans_are_refused_with_the_radial_named() {
         &[(4, 0, [0.0, 0.0, 5.0]), (4, 1, [9.0, 0.0, 9.0])],
     );
     let opts = RigidityOptions::default();
+    let p = |x: f64| Point3::new(x, 0.0, 0.0);
+    assert_eq!(
+        check_radial(4, &[p(0.0), p(1.0)], &[p(0.0)], &opts),
+        Err(PairFault::JointCount {
+            flat: 2,
+            deformed: 1
+        })
+    );
     let e = check_files(&flat, &short, None, &opts).expect_err("refused");
     assert!(
         matches!(
