@@ -48,8 +48,10 @@
 //!
 //! # Sidecar (`samples.toml`)
 //! The descriptors may instead come from a TOML file, one `[[sample]]` per
-//! record, `file` relative to the sidecar's folder. A value given in both
-//! places must agree.
+//! record, `file` relative to the sidecar's folder. raygait reads the
+//! `samples.toml` in the folder of the records (whether the folder or the
+//! records are named) and any `.toml` named among the tests. A value given
+//! in both places must agree; an entry naming a missing file is refused.
 //!
 //! ```toml
 //! [[sample]]

@@ -13,24 +13,24 @@ pub struct LimitsArgs {
     cmd: Option<LimitsCmd>,
     /// Tensile records: folders (every .csv in them, with their
     /// samples.toml) and/or files (.csv records, .toml sidecars).
-    #[arg(long, num_args = 1.., required = true)]
+    #[arg(long, num_args = 1.., required = true, value_name = "DIR|FILE")]
     tests: Vec<PathBuf>,
     /// One SITES.toml per species: where each site lies on the fin.
-    #[arg(long, num_args = 1.., required = true)]
+    #[arg(long, num_args = 1.., required = true, value_name = "SITES.toml")]
     sites: Vec<PathBuf>,
     /// The region file to write. With several species, `_<species>` is
     /// added to its name, or `{species}` in it is replaced.
-    #[arg(long, default_value = "regions.toml")]
+    #[arg(long, default_value = "regions.toml", value_name = "FILE")]
     out: PathBuf,
     /// Folder for the figures (curves_<species>, bars_<species>; SVG and
     /// PNG). Default: the region file's folder.
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
     /// Draw no figures.
     #[arg(long, conflicts_with = "plots")]
     no_plots: bool,
     /// Also write the per-sample results as CSV.
-    #[arg(long)]
+    #[arg(long, value_name = "FILE")]
     samples_csv: Option<PathBuf>,
     /// Print the report as JSON instead of the human summary.
     #[arg(long)]

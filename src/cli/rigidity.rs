@@ -14,13 +14,13 @@ pub struct RigidityArgs {
     #[command(subcommand)]
     cmd: Option<RigidityCmd>,
     /// The radial(s) digitized flat (skeleton CSV `radial,joint,x,y,z`, mm).
-    #[arg(long, required = true)]
+    #[arg(long, required = true, value_name = "FILE")]
     flat: Option<PathBuf>,
     /// The same radial(s) digitized deformed (same format, z free).
-    #[arg(long, required = true)]
+    #[arg(long, required = true, value_name = "FILE")]
     deformed: Option<PathBuf>,
     /// Check only this radial. Default: every radial in both files.
-    #[arg(long)]
+    #[arg(long, value_name = "R")]
     radial: Option<u32>,
     /// Registration of the scans: `root` (root joints coincide, axes
     /// shared) or `yaw` (also fit one rotation about the vertical axis).
@@ -40,7 +40,7 @@ pub struct RigidityArgs {
     json: bool,
     /// Draw each radial's side view to BASE.svg/.png (BASE_r<R> with
     /// several radials).
-    #[arg(long)]
+    #[arg(long, value_name = "BASE")]
     plot: Option<PathBuf>,
 }
 
