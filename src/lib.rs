@@ -18,10 +18,12 @@ pub mod plot;
 pub mod problem;
 pub mod regions;
 pub mod report;
+pub mod rigidity;
 pub mod skeleton;
 pub mod strainmap;
 pub mod swap;
 pub mod synth;
+pub mod tensile;
 pub mod vtk;
 
 pub use error::{Error, InputError, PolygonFault, Result};

@@ -7,5 +7,7 @@ mod core_model;
 mod pictures;
 mod props;
 mod regions;
+mod rigidity;
 mod robust;
 mod swap;
+mod tensile;
