@@ -497,7 +497,11 @@ fn cells(line: &str) -> Vec<String> {
 
 /// Reads one record; `sidecar` is its entry in a sidecar file, if any.
 pub fn read_record(path: &Path, sidecar: Option<&Descriptors>) -> Result<Sample> {
-    let bytes = crate::io::read(path)?;
+    parse_record(&crate::io::read(path)?, path, sidecar)
+}
+
+/// Parses one record's bytes; `path` labels errors and the sample.
+pub fn parse_record(bytes: &[u8], path: &Path, sidecar: Option<&Descriptors>) -> Result<Sample> {
     let text =
         std::str::from_utf8(&bytes).map_err(|_| Error::input(path, None, InputError::NotText))?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -824,8 +828,12 @@ pub struct Site {
 /// Reads and validates a sites file (polygons as [`RegionSet::validate`]
 /// checks them).
 pub fn read_sites(path: &Path) -> Result<Sites> {
-    let text = read_text(path)?;
-    let mut sites: Sites = parse_toml(&text, path)?;
+    parse_sites(&read_text(path)?, path)
+}
+
+/// Parses and validates sites TOML text; `path` labels errors.
+pub fn parse_sites(text: &str, path: &Path) -> Result<Sites> {
+    let mut sites: Sites = parse_toml(text, path)?;
     sites.source = path.to_path_buf();
     if sites.species.trim().is_empty() {
         return Err(Error::input(
