@@ -193,6 +193,12 @@ pub enum InputError {
     /// A region file is inconsistent (polygons, limits, names).
     #[error("{0}")]
     Region(String),
+    /// An envelope file is malformed or inconsistent.
+    #[error("{0}")]
+    Envelope(String),
+    /// An envelope checkpoint is damaged or belongs to another run.
+    #[error("checkpoint: {0}")]
+    Checkpoint(String),
     /// Anything else, stated in words.
     #[error("{0}")]
     Other(String),

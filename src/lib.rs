@@ -9,16 +9,20 @@
 //! degrees in files, on the command line and in reports.
 #![warn(missing_docs)]
 
+pub mod envelope;
+pub mod envelope_plot;
 pub mod error;
 pub mod fastmath;
 pub mod gait;
 pub mod io;
 pub mod kinematics;
+pub mod maxamp;
 pub mod plot;
 pub mod problem;
 pub mod regions;
 pub mod report;
 pub mod skeleton;
+pub mod sqp;
 pub mod synth;
 
 pub use error::{Error, InputError, Result};

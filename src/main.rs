@@ -25,6 +25,12 @@ enum Command {
     /// Simulate one gait on a skeleton: joint trajectories, link strains and,
     /// with --regions, the feasibility verdict.
     Simulate(cli::simulate::SimulateArgs),
+    /// The largest feasible flap: maximize the peak-to-peak amplitude at the
+    /// fin tip (or a chord station) subject to every link's strain limit.
+    Maxamp(cli::maxamp::MaxampArgs),
+    /// Envelopes: the largest feasible theta_max and amplitude over a grid of
+    /// two gait inputs (resumable, shardable); `merge` and `query` subcommands.
+    Envelope(cli::envelope::EnvelopeArgs),
     /// Run a study described in a problem TOML file.
     Run {
         /// The problem file.
@@ -39,6 +45,8 @@ fn main() -> ExitCode {
     let parsed = Cli::parse();
     let result = match parsed.command {
         Command::Simulate(a) => cli::simulate::run(a),
+        Command::Maxamp(a) => cli::maxamp::run(a),
+        Command::Envelope(a) => cli::envelope::run(a),
         Command::Run { problem } => cli::run_problem(&problem),
         Command::Skeleton(c) => cli::skeleton::run(c),
     };

@@ -1,0 +1,313 @@
+//! `raygait envelope`: sweeps, `envelope merge` and `envelope query`.
+
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use raygait::envelope::{self, Demand, Envelope, EnvelopeSetup, Shard, Study};
+use raygait::maxamp::{Param, Target};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct EnvelopeArgs {
+    #[command(subcommand)]
+    cmd: Option<EnvelopeCmd>,
+    #[command(flatten)]
+    sweep: SweepArgs,
+}
+
+#[derive(Subcommand)]
+enum EnvelopeCmd {
+    /// Join the shard files of one envelope (from `--shard i/n` runs) into
+    /// the whole envelope and its outputs.
+    Merge(MergeArgs),
+    /// Answer from a saved envelope, without simulating: the largest
+    /// theta_max and amplitude at a point (and whether a gait is feasible),
+    /// or, without a point, the region that reaches a demand.
+    Query(QueryArgs),
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// Joint table CSV (`radial,joint,x,y,z`, mm).
+    #[arg(long, required = true)]
+    skeleton: Option<PathBuf>,
+    /// Largest |rest z| (mm) flattened with a warning. Default: 1% of the chord.
+    #[arg(long)]
+    max_rest_z: Option<f64>,
+    /// Region file of failure-strain limits.
+    #[arg(long, required = true)]
+    regions: Option<PathBuf>,
+    /// X axis `NAME:FROM:TO:N` (nc, ns or delta; delta in degrees).
+    #[arg(long, default_value = "nc:0:2:41", allow_hyphen_values = true)]
+    x: String,
+    /// Y axis `NAME:FROM:TO:N`.
+    #[arg(long, default_value = "ns:0:1:21", allow_hyphen_values = true)]
+    y: String,
+    /// Level k: limits are mean - k*SD of each region.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    level: f64,
+    /// `tip` or `station:C`.
+    #[arg(long, default_value = "tip")]
+    target: String,
+    /// Values of the inputs that are not axes, e.g. `delta=0.5` or `ns=0.2`
+    /// (degrees for delta; `phase` in cycles). Default 0.
+    #[arg(long, default_value = "", allow_hyphen_values = true)]
+    fix: String,
+    /// Tie delta to theta_max in every cell: delta = RATIO * theta_max.
+    #[arg(long, allow_hyphen_values = true)]
+    delta_ratio: Option<f64>,
+    /// Bounds of theta_max (deg), e.g. `theta_max=0:5`. Default 0:10.
+    #[arg(long, default_value = "", allow_hyphen_values = true)]
+    bounds: String,
+    /// Whose Table 1 gait to mark: cownose, atlantic or both. Default: from
+    /// the region file's `species`.
+    #[arg(long)]
+    species: Option<String>,
+    /// theta_max (deg) of the feasible-boundary contour. Default: the
+    /// marked species' Table 1 theta_max.
+    #[arg(long)]
+    contour_theta_max: Option<f64>,
+    /// Samples per cycle.
+    #[arg(long, default_value_t = 100)]
+    steps: usize,
+    /// Scan step in theta_max (deg).
+    #[arg(long, default_value_t = 0.25)]
+    scan_step: f64,
+    /// Tolerance on theta_max (deg).
+    #[arg(long, default_value_t = 1e-4)]
+    theta_tol: f64,
+    /// Output folder.
+    #[arg(long, default_value = "out/envelope")]
+    out: PathBuf,
+    /// Compute one slice `I/N` of the cells (1 <= I <= N), for job arrays;
+    /// join the slices with `raygait envelope merge`.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// The shard files (`envelope.shard-I-of-N.json`).
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(long, default_value = "out/envelope")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct QueryArgs {
+    /// An `envelope.json`.
+    envelope: PathBuf,
+    /// Nc at the point (when Nc is an axis).
+    #[arg(long, allow_hyphen_values = true)]
+    nc: Option<f64>,
+    /// Ns at the point (when Ns is an axis).
+    #[arg(long, allow_hyphen_values = true)]
+    ns: Option<f64>,
+    /// delta (deg) at the point (when delta is an axis).
+    #[arg(long, allow_hyphen_values = true)]
+    delta: Option<f64>,
+    /// A gait's theta_max (deg) to check at the point.
+    #[arg(long, conflicts_with = "amplitude", allow_hyphen_values = true)]
+    theta_max: Option<f64>,
+    /// A required amplitude (mm): checked at the point, or, without a point,
+    /// the region that reaches it.
+    #[arg(long, allow_hyphen_values = true)]
+    amplitude: Option<f64>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs `envelope` and its subcommands.
+pub fn run(a: EnvelopeArgs) -> anyhow::Result<ExitCode> {
+    match a.cmd {
+        Some(EnvelopeCmd::Merge(m)) => merge(m),
+        Some(EnvelopeCmd::Query(q)) => query(q),
+        None => sweep(a.sweep),
+    }
+}
+
+fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
+    let (Some(skeleton), Some(regions)) = (a.skeleton, a.regions) else {
+        anyhow::bail!("--skeleton and --regions are required for a sweep");
+    };
+    let spec = raygait::maxamp::SpaceSpec::from_cli(&a.fix, &a.bounds, &[], a.delta_ratio)?;
+    let mut setup = EnvelopeSetup::new(skeleton, regions);
+    setup.max_rest_z = a.max_rest_z;
+    setup.level = a.level;
+    setup.target = Target::parse(&a.target)?;
+    setup.x = a.x;
+    setup.y = a.y;
+    setup.fix = spec.fix;
+    setup.bounds = spec.bounds;
+    setup.delta_ratio = a.delta_ratio;
+    setup.species = a.species;
+    setup.contour_theta_max_deg = a.contour_theta_max;
+    setup.steps = a.steps;
+    setup.scan_step_deg = a.scan_step;
+    setup.theta_tol_deg = a.theta_tol;
+    let shard = a.shard.as_deref().map(Shard::parse).transpose()?;
+    let study = Study::new(&setup, std::path::Path::new("."))?;
+    for w in &study.warnings {
+        eprintln!("warning: {w}");
+    }
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let b = ProgressBar::new(0);
+        b.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} cells  {per_sec}  elapsed {elapsed}  left {eta}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let progress = |done: usize, total: usize| {
+        if let Some(b) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        }
+    };
+    let outcome = envelope::run(&study, &a.out, shard, a.threads, &progress)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    for n in &outcome.notes {
+        eprintln!("note: {n}");
+    }
+    let c = &outcome.envelope.config;
+    println!(
+        "envelope: {} x {} cells over {} x {}{}; {} computed, {} resumed from the checkpoint",
+        c.x.n,
+        c.y.n,
+        c.x.param.name(),
+        c.y.param.name(),
+        shard.map_or(String::new(), |s| format!(
+            " (shard {}/{})",
+            s.index, s.count
+        )),
+        outcome.computed,
+        outcome.resumed
+    );
+    println!("{}", best_line(&outcome.envelope));
+    for p in &outcome.written {
+        println!("wrote {}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The cell with the largest amplitude, in words.
+fn best_line(env: &Envelope) -> String {
+    let c = &env.config;
+    let best = env
+        .cells
+        .iter()
+        .filter_map(|cell| cell.max_amplitude_mm.map(|a| (a, cell)))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    match best {
+        Some((a, cell)) => format!(
+            "largest amplitude {:.2} mm at {} = {}, {} = {} (theta_max {:.4} deg, binding {})",
+            a,
+            c.x.param.name(),
+            cell.x,
+            c.y.param.name(),
+            cell.y,
+            cell.theta_at_max_amplitude_deg.unwrap_or(f64::NAN),
+            cell.binding_region.as_deref().unwrap_or("none")
+        ),
+        None => "no cell has a feasible gait".into(),
+    }
+}
+
+fn merge(a: MergeArgs) -> anyhow::Result<ExitCode> {
+    let env = envelope::merge(&a.files)?;
+    let written = envelope::write_outputs(&env, &a.out)?;
+    println!(
+        "merged {} shard files: {} cells",
+        a.files.len(),
+        env.cells.len()
+    );
+    println!("{}", best_line(&env));
+    for p in &written {
+        println!("wrote {}", p.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn query(a: QueryArgs) -> anyhow::Result<ExitCode> {
+    let env = Envelope::read(&a.envelope)?;
+    let c = &env.config;
+    let given = [
+        (Param::Nc, a.nc),
+        (Param::Ns, a.ns),
+        (Param::Delta, a.delta),
+    ];
+    let axes = [c.x.param, c.y.param];
+    for (p, v) in &given {
+        if v.is_some() && !axes.contains(p) {
+            anyhow::bail!(
+                "--{} is not an axis of {}: its axes are {} and {}",
+                p.name(),
+                a.envelope.display(),
+                c.x.param.name(),
+                c.y.param.name()
+            );
+        }
+    }
+    let value = |p: Param| given.iter().find(|g| g.0 == p).and_then(|g| g.1);
+    let (xv, yv) = (value(c.x.param), value(c.y.param));
+    let demand = match (a.theta_max, a.amplitude) {
+        (Some(t), _) => Some(Demand::ThetaMax(t)),
+        (None, Some(m)) => Some(Demand::Amplitude(m)),
+        (None, None) => None,
+    };
+    match (xv, yv) {
+        (Some(x), Some(y)) => {
+            let ans = env.forward(x, y, demand)?;
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&forward_json(&ans))?);
+            } else {
+                println!("{}", ans.human());
+            }
+        }
+        (None, None) => {
+            let Some(d) = demand else {
+                anyhow::bail!(
+                    "give a point (--{} and --{}) or a demand (--amplitude MM or --theta-max DEG)",
+                    c.x.param.name(),
+                    c.y.param.name()
+                );
+            };
+            let ans = env.inverse(d);
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&ans)?);
+            } else {
+                println!("{}", ans.human());
+            }
+        }
+        _ => anyhow::bail!(
+            "a point needs both --{} and --{}",
+            c.x.param.name(),
+            c.y.param.name()
+        ),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The forward answer with the axis values as keys named after the axes.
+fn forward_json(ans: &envelope::ForwardAnswer) -> serde_json::Value {
+    let mut v = serde_json::to_value(ans).unwrap_or_default();
+    if let Some(o) = v.as_object_mut() {
+        o.remove("x");
+        o.remove("y");
+        o.insert(ans.x.0.clone(), ans.x.1.into());
+        o.insert(ans.y.0.clone(), ans.y.1.into());
+    }
+    v
+}
