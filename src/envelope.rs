@@ -381,8 +381,8 @@ pub struct Cell {
     pub max_amplitude_mm: Option<f64>,
     /// theta_max giving it (deg).
     pub theta_at_max_amplitude_deg: Option<f64>,
-    /// What limits theta_max.
-    pub limit: CellLimit,
+    /// What limits theta_max; `null` when the search failed (see `status`).
+    pub limit: Option<CellLimit>,
     /// Region of the binding (or, when infeasible, the worst) link.
     pub binding_region: Option<String>,
     /// That link.
@@ -469,7 +469,7 @@ impl Study {
                 ),
             ));
         }
-        for (name, _) in &setup.bounds {
+        for name in setup.bounds.keys() {
             if name != "theta_max" {
                 return Err(Error::setting(
                     "bounds",
@@ -508,7 +508,8 @@ impl Study {
         let mut fixed = BTreeMap::new();
         for p in [Param::Nc, Param::Ns, Param::Delta] {
             let axis = p == x.param || p == y.param;
-            if !axis && !(p == Param::Delta && setup.delta_ratio.is_some()) {
+            let tied = p == Param::Delta && setup.delta_ratio.is_some();
+            if !(axis || tied) {
                 fixed.insert(p.name().to_string(), p.to_user(space.value[p.index()]));
             }
         }
@@ -587,10 +588,10 @@ impl Study {
         let ts = largest_theta(model, ws, &self.space, &x, lo, hi, &self.settings)?;
         let ok = ts.status == Status::Solved;
         let (limit, link) = match (ts.status, ts.limit) {
-            (Status::Infeasible, _) => (CellLimit::Infeasible, Some(ts.worst.0)),
-            (Status::Solved, ThetaLimit::Strain(l)) => (CellLimit::Strain, Some(l)),
-            (Status::Solved, ThetaLimit::UpperBound) => (CellLimit::Bound, None),
-            _ => (CellLimit::Infeasible, None),
+            (Status::Infeasible, _) => (Some(CellLimit::Infeasible), Some(ts.worst.0)),
+            (Status::Solved, ThetaLimit::Strain(l)) => (Some(CellLimit::Strain), Some(l)),
+            (Status::Solved, ThetaLimit::UpperBound) => (Some(CellLimit::Bound), None),
+            _ => (None, None),
         };
         let deg = |v: f64| ok.then(|| v.to_degrees());
         let mm = |v: f64| ok.then_some(v);
@@ -858,9 +859,10 @@ impl Envelope {
         let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         for cell in &self.cells {
             let limit = match cell.limit {
-                CellLimit::Strain => "strain",
-                CellLimit::Bound => "bound",
-                CellLimit::Infeasible => "infeasible",
+                Some(CellLimit::Strain) => "strain",
+                Some(CellLimit::Bound) => "bound",
+                Some(CellLimit::Infeasible) => "infeasible",
+                None => "",
             };
             let _ = writeln!(
                 out,
@@ -1375,7 +1377,7 @@ impl Envelope {
         let mut cells = Vec::new();
         for i in 0..c.x.n {
             let xv = c.x.value(i);
-            let col: Vec<Option<f64>> = (0..c.y.n).map(|j| grid[j][i]).collect();
+            let col: Vec<Option<f64>> = grid.iter().map(|row| row[i]).collect();
             let ok = |j: usize| col[j].is_some_and(|v| v >= req);
             let cross = |j0: usize, j1: usize| -> f64 {
                 // Where the interpolated value crosses the demand between
@@ -1413,8 +1415,8 @@ impl Envelope {
                     y_from,
                     y_to,
                 });
-                for jj in start..=j {
-                    cells.push((xv, c.y.value(jj), col[jj].unwrap_or(f64::NAN)));
+                for (jj, v) in col.iter().enumerate().take(j + 1).skip(start) {
+                    cells.push((xv, c.y.value(jj), v.unwrap_or(f64::NAN)));
                 }
                 j += 1;
             }

@@ -30,7 +30,7 @@ enum Command {
     Maxamp(cli::maxamp::MaxampArgs),
     /// Envelopes: the largest feasible theta_max and amplitude over a grid of
     /// two gait inputs (resumable, shardable); `merge` and `query` subcommands.
-    Envelope(cli::envelope::EnvelopeArgs),
+    Envelope(Box<cli::envelope::EnvelopeArgs>),
     /// Run a study described in a problem TOML file.
     Run {
         /// The problem file.
@@ -46,7 +46,7 @@ fn main() -> ExitCode {
     let result = match parsed.command {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Maxamp(a) => cli::maxamp::run(a),
-        Command::Envelope(a) => cli::envelope::run(a),
+        Command::Envelope(a) => cli::envelope::run(*a),
         Command::Run { problem } => cli::run_problem(&problem),
         Command::Skeleton(c) => cli::skeleton::run(c),
     };

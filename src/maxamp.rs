@@ -30,6 +30,15 @@
 //! except where the margin curls over; then a golden-section search around
 //! the best scan point finds the peak.
 //!
+//! Tolerance. theta_max at the strain boundary is found to `theta_tol_deg`
+//! (default 1e-4 deg) on its feasible side, so every answer is within every
+//! limit. The amplitude is the sampled peak-to-peak (N samples per cycle,
+//! as `simulate` reports it); as the phase of the extremes moves between
+//! samples it ripples by up to about 1 - cos(pi/N) (0.05% at N = 100) per
+//! extreme, which puts small kinks into the objective. With several inputs
+//! free the answer is a local maximum of that sampled problem, seeded from a
+//! grid; the tests hold it to within 0.1% of dense brute-force scans.
+//!
 //! Several inputs free ([`maximize`]): a coarse grid over the free inputs
 //! other than theta_max, each point solved for theta_max as above, seeds
 //! trust-region SQP runs ([`crate::sqp`], QP steps solved by clarabel) in
@@ -806,8 +815,22 @@ pub fn largest_theta(
         worst: (0, f64::NAN),
         evaluations: evals,
     };
-    let Some(first) = probe(lo, &mut evals)? else {
-        return Ok(numerical_error(evals));
+    let mut x0 = *x;
+    x0[0] = lo;
+    let rest = space.gait(&x0);
+    // theta_max = delta = 0 is the flat rest pose: no strain, no motion.
+    let first = if rest.theta_max == 0.0 && rest.delta == 0.0 {
+        Probe {
+            t: lo,
+            q: -1.0,
+            amp: 0.0,
+            worst: (0, 0.0),
+        }
+    } else {
+        match probe(lo, &mut evals)? {
+            Some(p) => p,
+            None => return Ok(numerical_error(evals)),
+        }
     };
     if first.q > 0.0 {
         return Ok(ThetaSolution {
@@ -1269,11 +1292,14 @@ pub fn maximize(model: &Model, space: &GaitSpace, s: &MaxAmpSettings) -> Result<
             } else {
                 Status::Infeasible
             };
-            let better = best.as_ref().is_none_or(|(b, _)| {
-                (pick.feasible && !b.feasible)
-                    || (pick.feasible == b.feasible && pick.amp > b.amp)
-                    || (!pick.feasible && !b.feasible && pick.violation < b.violation)
-            });
+            let better = best
+                .as_ref()
+                .is_none_or(|(b, _)| match (pick.feasible, b.feasible) {
+                    (true, false) => true,
+                    (false, true) => false,
+                    (true, true) => pick.amp > b.amp,
+                    (false, false) => pick.violation < b.violation,
+                });
             if better {
                 best = Some((pick, status));
             }

@@ -5,13 +5,17 @@
 //! (default `out/<problem name>` beside the problem's folder's parent), each
 //! written atomically.
 
+use crate::envelope::{EnvelopeSetup, Study};
 use crate::error::{Error, InputError, Result};
 use crate::gait::{Gait, GaitDeg};
 use crate::io::write_atomic;
 use crate::kinematics::{evaluate, EvalOptions, Workspace};
+use crate::maxamp::{maximize, MaxAmpSettings, Model, SpaceSpec, Target};
+use crate::regions::{Limits, RegionSet};
 use crate::report::{links_csv, positions_csv, SimulateSummary};
 use crate::skeleton::{read_skeleton, Skeleton, SkeletonOptions};
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A problem file.
@@ -20,6 +24,54 @@ use std::path::{Path, PathBuf};
 pub enum Problem {
     /// One skeleton under one gait.
     Simulate(SimulateProblem),
+    /// The largest feasible amplitude (see [`crate::maxamp`]).
+    Maxamp(MaxampProblem),
+    /// An envelope over a grid of two gait inputs (see [`crate::envelope`]).
+    Envelope(EnvelopeSetup),
+}
+
+/// `kind = "maxamp"`: the largest feasible amplitude of one skeleton.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaxampProblem {
+    /// Free text shown in reports.
+    #[serde(default)]
+    pub title: String,
+    /// Skeleton joint table.
+    pub skeleton: PathBuf,
+    /// Flatness tolerance (mm); default 1% of the chord.
+    #[serde(default)]
+    pub max_rest_z: Option<f64>,
+    /// Region file.
+    pub regions: PathBuf,
+    /// Level k.
+    #[serde(default)]
+    pub level: f64,
+    /// `tip` or `station:C`.
+    #[serde(default = "default_target")]
+    pub target: Target,
+    /// Fixed inputs (degrees for angles), e.g. `nc = 0.2`.
+    #[serde(default)]
+    pub fix: BTreeMap<String, f64>,
+    /// Bounds, e.g. `theta_max = [0, 5]`.
+    #[serde(default)]
+    pub bounds: BTreeMap<String, [f64; 2]>,
+    /// Inputs to free beyond theta_max, nc, ns (e.g. `["delta"]`).
+    #[serde(default)]
+    pub free: Vec<String>,
+    /// delta = ratio * theta_max.
+    #[serde(default)]
+    pub delta_ratio: Option<f64>,
+    /// Samples per cycle.
+    #[serde(default = "default_steps")]
+    pub steps: usize,
+    /// Output folder.
+    #[serde(default)]
+    pub output_dir: Option<PathBuf>,
+}
+
+fn default_target() -> Target {
+    Target::Tip
 }
 
 /// `kind = "simulate"`: one skeleton under one gait.
@@ -131,7 +183,84 @@ pub fn load_problem(path: &Path) -> Result<LoadedProblem> {
 pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
     match &lp.problem {
         Problem::Simulate(p) => run_simulate(lp, p),
+        Problem::Maxamp(p) => run_maxamp(lp, p),
+        Problem::Envelope(p) => run_envelope(lp, p),
     }
+}
+
+fn missing(lp: &LoadedProblem, item: &str, p: &Path) -> Result<PathBuf> {
+    let full = lp.resolve(p);
+    if full.is_file() {
+        Ok(full)
+    } else {
+        Err(Error::input(
+            &lp.path,
+            None,
+            InputError::MissingFile {
+                item: item.into(),
+                target: full.display().to_string(),
+                reason: "no such file".into(),
+            },
+        ))
+    }
+}
+
+fn run_maxamp(lp: &LoadedProblem, p: &MaxampProblem) -> Result<Vec<String>> {
+    let (skel, mut lines) = lp.skeleton("skeleton", &p.skeleton, p.max_rest_z)?;
+    let set = RegionSet::read(&missing(lp, "regions", &p.regions)?)?;
+    let limits = Limits::new(&skel, &set, p.level)?;
+    let model = Model::with_regions(&skel, &set, &limits, p.target)?;
+    let space = SpaceSpec {
+        fix: p.fix.clone(),
+        bounds: p.bounds.clone(),
+        free: p.free.clone(),
+        delta_ratio: p.delta_ratio,
+    }
+    .space()?;
+    let settings = MaxAmpSettings {
+        steps: p.steps,
+        ..MaxAmpSettings::default()
+    };
+    let result = maximize(&model, &space, &settings)?;
+    let report = result.report(&model, &space, &settings);
+    let dir = lp.output_dir(&p.output_dir);
+    let json = serde_json::to_string_pretty(&report)
+        .map_err(|e| Error::setting("maxamp", e.to_string()))?;
+    write_atomic(&dir.join("maxamp.json"), json.as_bytes())?;
+    if !p.title.is_empty() {
+        lines.push(p.title.clone());
+    }
+    lines.push(report.human(&model));
+    lines.push(format!("wrote {}", dir.display()));
+    Ok(lines)
+}
+
+fn run_envelope(lp: &LoadedProblem, p: &EnvelopeSetup) -> Result<Vec<String>> {
+    missing(lp, "skeleton", &p.skeleton)?;
+    missing(lp, "regions", &p.regions)?;
+    let base = lp.path.parent().unwrap_or(Path::new("."));
+    let study = Study::new(p, base)?;
+    let dir = lp.output_dir(&p.output_dir);
+    let outcome = crate::envelope::run(&study, &dir, None, 0, &|_, _| {})?;
+    let mut lines = study.warnings.clone();
+    if !p.title.is_empty() {
+        lines.push(p.title.clone());
+    }
+    lines.extend(outcome.notes);
+    let c = &outcome.envelope.config;
+    lines.push(format!(
+        "envelope: {} x {} cells over {} x {}; {} computed, {} resumed from the checkpoint",
+        c.x.n,
+        c.y.n,
+        c.x.param.name(),
+        c.y.param.name(),
+        outcome.computed,
+        outcome.resumed
+    ));
+    for w in &outcome.written {
+        lines.push(format!("wrote {}", w.display()));
+    }
+    Ok(lines)
 }
 
 fn run_simulate(lp: &LoadedProblem, p: &SimulateProblem) -> Result<Vec<String>> {

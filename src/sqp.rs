@@ -354,7 +354,7 @@ pub fn minimize<P: SqpProblem>(
             "start and bounds must have n > 0 entries",
         ));
     }
-    if (0..n).any(|j| !(lo[j] <= hi[j])) {
+    if (0..n).any(|j| lo[j].is_nan() || hi[j].is_nan() || lo[j] > hi[j]) {
         return Err(Error::setting(
             "sqp",
             "every lower bound must be <= its upper bound",
@@ -439,7 +439,7 @@ pub fn minimize<P: SqpProblem>(
         let dlo: Vec<f64> = (0..n).map(|j| (lo[j] - y[j]).max(-delta)).collect();
         let dhi: Vec<f64> = (0..n).map(|j| (hi[j] - y[j]).min(delta)).collect();
         let mut step = None;
-        for _ in 0..6 {
+        for round in 0..6 {
             let data = QpData {
                 bmat: &bmat,
                 g: &pt.g,
@@ -455,17 +455,18 @@ pub fn minimize<P: SqpProblem>(
             // The penalty must exceed the multipliers for the elastic
             // solution to be the penalty's true minimizer.
             let lsum: f64 = lam.iter().sum();
-            if v > s.feas_tol && lsum >= 0.99 * mu && mu < 1e8 {
+            step = Some((d, lam, mu));
+            if v > s.feas_tol && lsum >= 0.99 * mu && mu < MAX_PENALTY && round < 5 {
                 mu *= 10.0;
-                continue;
+            } else {
+                break;
             }
-            step = Some((d, lam));
-            break;
         }
-        let Some((d, lam)) = step else {
+        let Some((d, lam, used)) = step else {
             status = SqpStatus::NumericalError;
             break;
         };
+        mu = used;
         let dnorm = d.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let mut lin_viol = 0.0f64;
         for (w, &c) in lin_c.iter().enumerate() {
@@ -538,6 +539,11 @@ pub fn minimize<P: SqpProblem>(
     })
 }
 
+/// Largest penalty: beyond it the QP's scaling (fixed when it is built)
+/// becomes too poor for the interior-point solver, and a problem needing
+/// more is as good as infeasible.
+const MAX_PENALTY: f64 = 1e6;
+
 /// Constraints of each left or rejected point kept as cuts.
 const CUTS_PER_POINT: usize = 4;
 
@@ -549,7 +555,7 @@ fn bfgs_update(bmat: &mut [f64], sv: &[f64], mut yv: Vec<f64>) {
         .map(|i| (0..n).map(|j| bmat[i * n + j] * sv[j]).sum())
         .collect();
     let sbs: f64 = (0..n).map(|j| sv[j] * bs[j]).sum();
-    if !(sbs > 1e-300) {
+    if sbs.is_nan() || sbs <= 1e-300 {
         return;
     }
     let mut sy: f64 = (0..n).map(|j| sv[j] * yv[j]).sum();
@@ -560,7 +566,7 @@ fn bfgs_update(bmat: &mut [f64], sv: &[f64], mut yv: Vec<f64>) {
         }
         sy = (0..n).map(|j| sv[j] * yv[j]).sum();
     }
-    if !(sy > 1e-300) || yv.iter().any(|v| !v.is_finite()) {
+    if sy.is_nan() || sy <= 1e-300 || yv.iter().any(|v| !v.is_finite()) {
         return;
     }
     for i in 0..n {
