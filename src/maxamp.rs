@@ -10,8 +10,8 @@
 //!
 //! where z_T is the vertical displacement of the target point (the margin
 //! joint with the largest rest x, "tip", or a chord station interpolated
-//! along the margin; the paper's fin-edge displacement, Russo et al. 2015
-//! section 4), tau_k the sample phases of one cycle, eps_l the cross-brace
+//! along the margin: the fin-edge displacement the paper measured at chord
+//! stations, Russo et al. 2015 sections 3.1 and 4.1.2), tau_k the sample phases of one cycle, eps_l the cross-brace
 //! strain (eq. 7) and limit_l = mean - k*SD of the link's region. Both A and
 //! eps_l are maxima over samples; their gradients are taken at the active
 //! samples (Danskin) from the model's exact derivatives.
@@ -37,7 +37,9 @@
 //! samples it ripples by up to about 1 - cos(pi/N) (0.05% at N = 100) per
 //! extreme, which puts small kinks into the objective. With several inputs
 //! free the answer is a local maximum of that sampled problem, seeded from a
-//! grid; the tests hold it to within 0.1% of dense brute-force scans.
+//! grid and settled to 1e-4 of each input's range; the tests hold its
+//! amplitude to within 0.1% of dense brute-force scans (0.02% where the
+//! scan is fine enough to tell).
 //!
 //! Several inputs free ([`maximize`]): a coarse grid over the free inputs
 //! other than theta_max, each point solved for theta_max as above, seeds
@@ -45,7 +47,11 @@
 //! all free inputs, each variable scaled to its bounds; each SQP answer is
 //! then polished by the one-dimensional solve in theta_max at its other
 //! inputs, so the reported gait is feasible and on the strain boundary to
-//! `theta_tol_deg`. The best of the seeds and polished answers is returned.
+//! `theta_tol_deg`. The best of the seeds and polished answers is finished
+//! by a compass search over the other inputs (steps down to 1e-4 of each
+//! range): the sampled maxima make the problem piecewise smooth, and at a
+//! kink a linearized step can stop short of the vertex where two links'
+//! limits cross.
 
 use crate::error::{Error, Result};
 use crate::gait::{Gait, N_PARAMS};
@@ -121,15 +127,6 @@ impl Param {
             v.to_degrees()
         } else {
             v
-        }
-    }
-
-    /// Unit label at the edges.
-    pub fn unit(self) -> &'static str {
-        if self.is_angle() {
-            " deg"
-        } else {
-            ""
         }
     }
 }
@@ -543,16 +540,6 @@ impl<'a> Model<'a> {
     /// The skeleton.
     pub fn skeleton(&self) -> &Skeleton {
         self.skel
-    }
-
-    /// The limits.
-    pub fn limits(&self) -> &Limits {
-        self.limits
-    }
-
-    /// The target point.
-    pub fn target(&self) -> Target {
-        self.target
     }
 
     /// The target in words, e.g. `tip (radial 17)`.
@@ -1043,9 +1030,14 @@ pub struct MaxAmpResult {
     pub binding_link: Option<usize>,
     /// Peak strain (fraction) of the binding link.
     pub binding_strain: Option<f64>,
+    /// Every region with a link within [`BINDING_TOL`] of its limit, most
+    /// loaded first (two or more where limits cross at a vertex); empty
+    /// when no strain limit binds.
+    pub binding_regions: Vec<String>,
     /// The link with the largest strain/limit, and the ratio.
     pub worst: (usize, f64),
-    /// Bounds the answer sits on, e.g. `nc=lower`.
+    /// Bounds the answer sits on (within 1e-4 of the input's range), e.g.
+    /// `nc=lower`.
     pub binding_bounds: Vec<String>,
     /// How the search ended.
     pub status: Status,
@@ -1274,12 +1266,19 @@ pub fn maximize(model: &Model, space: &GaitSpace, s: &MaxAmpSettings) -> Result<
             let run = minimize(&mut prob, &y0, &lo, &hi, &s.sqp)?;
             evaluations += prob.evaluations;
             iterations += run.iterations;
-            let y = run.best_feasible.as_ref().map_or(&run.y, |b| &b.0);
-            let polished = if run.y.iter().all(|v| v.is_finite()) {
-                solve_point(scaled.x(y), &mut evaluations)?
-            } else {
-                *seed
-            };
+            // With theta_max free the polish re-solves it, so the last
+            // iterate (on the boundary up to rounding) is as good a start as
+            // the best strictly feasible one; both are tried.
+            let mut polished = *seed;
+            let finals = [Some(&run.y), run.best_feasible.as_ref().map(|b| &b.0)];
+            for y in finals.into_iter().flatten() {
+                if y.iter().all(|v| v.is_finite()) {
+                    let c = solve_point(scaled.x(y), &mut evaluations)?;
+                    if c.feasible && (!polished.feasible || c.amp > polished.amp) {
+                        polished = c;
+                    }
+                }
+            }
             // The seed itself is feasible; the SQP answer replaces it only
             // when it does better.
             let pick = if polished.feasible && (polished.amp >= seed.amp || !seed.feasible) {
@@ -1304,7 +1303,16 @@ pub fn maximize(model: &Model, space: &GaitSpace, s: &MaxAmpSettings) -> Result<
                 best = Some((pick, status));
             }
         }
-        best.ok_or_else(|| Error::setting("maxamp", "no start point"))?
+        let (found, status) = best.ok_or_else(|| Error::setting("maxamp", "no start point"))?;
+        let dims = if theta_free { &others } else { &free };
+        let found = if found.feasible {
+            compass(space, dims, found, &mut |x| {
+                solve_point(x, &mut evaluations)
+            })?
+        } else {
+            found
+        };
+        (found, status)
     };
     // The answer re-evaluated, for its amplitude, worst link and bounds.
     evaluations += 1;
@@ -1316,12 +1324,24 @@ pub fn maximize(model: &Model, space: &GaitSpace, s: &MaxAmpSettings) -> Result<
     for p in &free {
         let i = p.index();
         let span = space.hi[i] - space.lo[i];
-        if best.x[i] <= space.lo[i] + 1e-6 * span {
+        if best.x[i] <= space.lo[i] + 1e-4 * span {
             binding_bounds.push(format!("{}=lower", p.name()));
-        } else if best.x[i] >= space.hi[i] - 1e-6 * span {
+        } else if best.x[i] >= space.hi[i] - 1e-4 * span {
             binding_bounds.push(format!("{}=upper", p.name()));
         }
     }
+    let mut near: Vec<(f64, String)> = Vec::new();
+    for (l, inv) in model.inv_limit.iter().enumerate() {
+        let r = plain.peak_strain(l) * inv;
+        let name = model.region_name(l);
+        if r >= 1.0 - BINDING_TOL {
+            match near.iter_mut().find(|(_, n)| n == name) {
+                Some(e) => e.0 = e.0.max(r),
+                None => near.push((r, name.to_string())),
+            }
+        }
+    }
+    near.sort_by(|a, b| b.0.total_cmp(&a.0));
     let binding_link = match best.limit {
         Some(ThetaLimit::Strain(l)) => Some(l),
         Some(ThetaLimit::UpperBound) => None,
@@ -1333,6 +1353,11 @@ pub fn maximize(model: &Model, space: &GaitSpace, s: &MaxAmpSettings) -> Result<
         amplitude_per_chord: amp / skel.chord(),
         binding_link,
         binding_strain: binding_link.map(|l| plain.peak_strain(l)),
+        binding_regions: if binding_link.is_some() {
+            near.into_iter().map(|(_, n)| n).collect()
+        } else {
+            Vec::new()
+        },
         worst,
         binding_bounds,
         status,
@@ -1341,6 +1366,47 @@ pub fn maximize(model: &Model, space: &GaitSpace, s: &MaxAmpSettings) -> Result<
         free,
     })
 }
+
+/// Compass search on the feasible amplitude over `dims` (steps a fraction of
+/// each input's range, from 1/64 down to [`COMPASS_TOL`]), from a feasible
+/// `start`. It settles the kinks that the sampled maxima leave in the
+/// problem, where a linearization-based step can stop a little short.
+fn compass(
+    space: &GaitSpace,
+    dims: &[Param],
+    start: Candidate,
+    solve: &mut dyn FnMut([f64; 4]) -> Result<Candidate>,
+) -> Result<Candidate> {
+    let mut best = start;
+    let mut step = 1.0 / 64.0;
+    while step >= COMPASS_TOL {
+        let mut moved = false;
+        'dirs: for p in dims {
+            let i = p.index();
+            for sign in [1.0, -1.0] {
+                let mut x = best.x;
+                let width = space.hi[i] - space.lo[i];
+                x[i] = (x[i] + sign * step * width).clamp(space.lo[i], space.hi[i]);
+                if x[i] == best.x[i] {
+                    continue;
+                }
+                let c = solve(x)?;
+                if c.feasible && c.amp > best.amp {
+                    best = c;
+                    moved = true;
+                    break 'dirs;
+                }
+            }
+        }
+        if !moved {
+            step *= 0.5;
+        }
+    }
+    Ok(best)
+}
+
+/// Smallest compass step, as a fraction of each input's range.
+pub const COMPASS_TOL: f64 = 1e-4;
 
 /// A strain limit binds a gait with theta_max fixed when the worst link is
 /// within this fraction of its limit.
@@ -1367,6 +1433,8 @@ pub struct MaxAmpReport {
     pub amplitude_per_chord: f64,
     /// Region whose limit binds; `null` when no strain limit binds.
     pub binding_region: Option<String>,
+    /// Every region at its limit, most loaded first.
+    pub binding_regions: Vec<String>,
     /// The binding link; `null` when none binds.
     pub binding_link: Option<LinkRef>,
     /// Peak strain of the binding link (fraction).
@@ -1412,6 +1480,7 @@ impl MaxAmpResult {
             amplitude_mm: self.amplitude_mm,
             amplitude_per_chord: self.amplitude_per_chord,
             binding_region: self.binding_link.map(|l| model.region_name(l).to_string()),
+            binding_regions: self.binding_regions.clone(),
             binding_link: self.binding_link.map(|l| model.link_ref(l)),
             binding_strain: self.binding_strain,
             binding_limit: self.binding_link.map(|l| model.limits.link[l]),
@@ -1467,14 +1536,25 @@ impl MaxAmpReport {
                 );
             }
         }
+        if self.binding_regions.len() > 1 {
+            let _ = write!(
+                out,
+                "\nalso at their limits: regions {}",
+                self.binding_regions[1..].join(", ")
+            );
+        }
         if !self.binding_bounds.is_empty() {
             let _ = write!(out, "\nat bounds: {}", self.binding_bounds.join(", "));
         }
+        let how = if self.free.len() > 1 {
+            format!("{} SQP iterations", self.iterations)
+        } else {
+            "one-dimensional search".into()
+        };
         let _ = write!(
             out,
-            "\nstatus: {} ({} SQP iterations, {} model evaluations; theta_max to {} deg)",
+            "\nstatus: {} ({how}, {} model evaluations; theta_max to {} deg)",
             self.status.name(),
-            self.iterations,
             self.evaluations,
             self.theta_tol_deg
         );

@@ -165,7 +165,7 @@ fn maximize_matches_a_brute_force_scan_over_ns() {
     let (ns, amp) = brute_1d(&model, &sp, Param::Ns, 0.0, 0.5, 400);
     let rel = (got.amplitude_mm - amp) / amp;
     assert!(
-        rel > -1e-3,
+        rel > -2e-4,
         "SQP {} mm at ns {} vs scan {amp} mm at ns {ns}",
         got.amplitude_mm,
         got.gait.ns
@@ -177,29 +177,58 @@ fn maximize_matches_a_brute_force_scan_over_ns() {
         got.gait.ns
     );
     assert!(got.binding_link.is_some());
+    assert!(
+        got.binding_regions.len() >= 2,
+        "two regions' limits cross at the optimum: {:?}",
+        got.binding_regions
+    );
     let mut ws = Workspace::uniform(&skel, 100, EvalOptions::default()).unwrap();
     evaluate(&skel, &mut ws, &got.gait).unwrap();
     assert!(model.worst_link(&ws).1 <= 1.0, "the answer is feasible");
 }
 
 #[test]
-fn maximize_matches_a_brute_force_scan_over_delta() {
-    // delta free (and the chain rule through it) at a chord station.
+fn maximize_matches_a_brute_force_scan_with_delta_tied_at_a_station() {
+    // delta = rho*theta_max (the chain rule through the tie) at a chord
+    // station; the optimum is again where two links' limits cross.
     let skel = skeleton("cownose");
     let set = regions("cownose");
     let limits = Limits::new(&skel, &set, 0.0).unwrap();
     let model = Model::with_regions(&skel, &set, &limits, Target::Station(0.8)).unwrap();
-    let sp = space("nc=0.2,ns=0.2", "delta=0:3", &["delta"], None);
+    let sp = space("nc=0.2", "ns=0:0.6", &[], Some(0.3448));
     let got = maximize(&model, &sp, &MaxAmpSettings::default()).unwrap();
     assert_eq!(got.status, Status::Solved);
-    let (d, amp) = brute_1d(&model, &sp, Param::Delta, 0.0, 3f64.to_radians(), 300);
+    assert!((got.gait.delta - 0.3448 * got.gait.theta_max).abs() < 1e-15);
+    let (ns, amp) = brute_1d(&model, &sp, Param::Ns, 0.0, 0.6, 600);
     let rel = (got.amplitude_mm - amp) / amp;
     assert!(
         (-1e-3..2e-3).contains(&rel),
-        "SQP {} mm at delta {} deg vs scan {amp} mm at {} deg",
+        "SQP {} mm at ns {} vs scan {amp} mm at ns {ns}",
         got.amplitude_mm,
-        got.gait.delta.to_degrees(),
-        d.to_degrees()
+        got.gait.ns
+    );
+}
+
+#[test]
+fn maximize_with_delta_free_keeps_it_at_zero() {
+    // A static curl only adds strain: the largest flap has delta = 0.
+    let skel = skeleton("cownose");
+    let set = regions("cownose");
+    let limits = Limits::new(&skel, &set, 0.0).unwrap();
+    let model = Model::with_regions(&skel, &set, &limits, Target::Tip).unwrap();
+    let sp = space("nc=0.2,ns=0.2", "delta=0:3", &["delta"], None);
+    let got = maximize(&model, &sp, &MaxAmpSettings::default()).unwrap();
+    assert_eq!(got.status, Status::Solved);
+    assert!(
+        got.binding_bounds.contains(&"delta=lower".to_string()),
+        "{:?}",
+        got.binding_bounds
+    );
+    let (_, amp) = brute_1d(&model, &sp, Param::Delta, 0.0, 3f64.to_radians(), 30);
+    assert!(
+        got.amplitude_mm >= amp * (1.0 - 1e-3),
+        "{} vs {amp}",
+        got.amplitude_mm
     );
 }
 
