@@ -364,6 +364,12 @@ pub enum InputError {
         /// What is wrong and what would fix it.
         what: String,
     },
+    /// An envelope file is malformed or inconsistent.
+    #[error("{0}")]
+    Envelope(String),
+    /// An envelope checkpoint is damaged or belongs to another run.
+    #[error("checkpoint: {0}")]
+    Checkpoint(String),
     /// Anything else, stated in words.
     #[error("{0}")]
     Other(String),

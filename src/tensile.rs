@@ -503,7 +503,7 @@ pub fn read_record(path: &Path, sidecar: Option<&Descriptors>) -> Result<Sample>
 /// Parses one record's bytes; `path` labels errors and the sample.
 pub fn parse_record(bytes: &[u8], path: &Path, sidecar: Option<&Descriptors>) -> Result<Sample> {
     let text =
-        std::str::from_utf8(&bytes).map_err(|_| Error::input(path, None, InputError::NotText))?;
+        std::str::from_utf8(bytes).map_err(|_| Error::input(path, None, InputError::NotText))?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut own = Descriptors::default();
     let mut columns: Option<Columns> = None;

@@ -1,6 +1,8 @@
 //! One module per command: its clap arguments and its handler.
 
+pub mod envelope;
 pub mod limits;
+pub mod maxamp;
 pub mod rigidity;
 pub mod simulate;
 pub mod skeleton;

@@ -4,6 +4,8 @@ mod common;
 mod core_cli;
 mod core_input;
 mod core_model;
+mod envelope;
+mod maxamp;
 mod pictures;
 mod props;
 mod regions;
