@@ -190,6 +190,31 @@ pub enum InputError {
         /// The I/O reason.
         reason: String,
     },
+    /// An IRJP change would move a joint onto or past its neighbour on the
+    /// radial (or past the root or margin joint, which stay fixed).
+    #[error("radial {radial}: joint {joint} would move onto or past joint {past}{}; use a smaller change", if *past == 0 { " (the root joint, which stays fixed)" } else if *is_margin { " (the margin joint, which stays fixed)" } else { "" })]
+    JointCrossing {
+        /// Radial number.
+        radial: u32,
+        /// The joint that moves.
+        joint: u32,
+        /// The neighbouring joint it would reach or pass.
+        past: u32,
+        /// Whether `past` is the margin joint.
+        is_margin: bool,
+    },
+    /// An IRJP change would leave a segment shorter than the tolerance.
+    #[error("radial {radial}, segment {segment} (joints {}-{segment}) would be {length:.4} mm long, below the tolerance {min:.4} mm; use a smaller change or lower the tolerance", segment - 1)]
+    SegmentTooShort {
+        /// Radial number.
+        radial: u32,
+        /// Segment number (1-based).
+        segment: u32,
+        /// Its length after the change (mm).
+        length: f64,
+        /// The tolerance (mm).
+        min: f64,
+    },
     /// A region file is inconsistent (polygons, limits, names).
     #[error("{0}")]
     Region(String),

@@ -9,17 +9,24 @@
 //! degrees in files, on the command line and in reports.
 #![warn(missing_docs)]
 
+pub mod amplitude;
 pub mod error;
 pub mod fastmath;
 pub mod gait;
 pub mod io;
+pub mod irjp;
 pub mod kinematics;
 pub mod plot;
 pub mod problem;
 pub mod regions;
 pub mod report;
+pub mod sensitivity;
 pub mod skeleton;
+pub mod sobol;
+pub mod studies;
+pub mod study_plots;
 pub mod synth;
+pub mod transplant;
 
 pub use error::{Error, InputError, Result};
 pub use gait::Gait;

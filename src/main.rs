@@ -33,6 +33,13 @@ enum Command {
     /// Skeleton tools: generate synthetic skeletons, describe a skeleton.
     #[command(subcommand)]
     Skeleton(cli::skeleton::SkeletonCmd),
+    /// Change a skeleton's inter-radial joint pattern (rotate or space the
+    /// joint lines, slide joints) and write the new skeleton.
+    Irjp(cli::irjp::IrjpArgs),
+    /// IRJP and gait sensitivity: local derivatives and joint map, Sobol
+    /// indices, Morris effects.
+    #[command(subcommand)]
+    Sensitivity(cli::sensitivity::SensitivityCmd),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +48,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Run { problem } => cli::run_problem(&problem),
         Command::Skeleton(c) => cli::skeleton::run(c),
+        Command::Irjp(a) => cli::irjp::run(a),
+        Command::Sensitivity(c) => cli::sensitivity::run(c),
     };
     match result {
         Ok(code) => code,

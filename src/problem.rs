@@ -20,6 +20,12 @@ use std::path::{Path, PathBuf};
 pub enum Problem {
     /// One skeleton under one gait.
     Simulate(SimulateProblem),
+    /// The paper's planform perturbation (`studies::TransplantProblem`).
+    Transplant(crate::studies::TransplantProblem),
+    /// Sobol indices over gait and IRJP factors (`studies::SobolProblem`).
+    Sobol(crate::studies::SobolProblem),
+    /// Morris effects over gait and IRJP factors (`studies::MorrisProblem`).
+    Morris(crate::studies::MorrisProblem),
 }
 
 /// `kind = "simulate"`: one skeleton under one gait.
@@ -131,7 +137,133 @@ pub fn load_problem(path: &Path) -> Result<LoadedProblem> {
 pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
     match &lp.problem {
         Problem::Simulate(p) => run_simulate(lp, p),
+        Problem::Transplant(p) => run_transplant(lp, p),
+        Problem::Sobol(p) => run_sobol(lp, p),
+        Problem::Morris(p) => run_morris(lp, p),
     }
+}
+
+/// A file a problem names, resolved; refused (naming the key) when missing.
+fn existing(lp: &LoadedProblem, item: &str, p: &Path) -> Result<PathBuf> {
+    let full = lp.resolve(p);
+    if full.is_file() {
+        Ok(full)
+    } else {
+        Err(Error::input(
+            &lp.path,
+            None,
+            InputError::MissingFile {
+                item: item.into(),
+                target: full.display().to_string(),
+                reason: "no such file".into(),
+            },
+        ))
+    }
+}
+
+fn run_transplant(
+    lp: &LoadedProblem,
+    p: &crate::studies::TransplantProblem,
+) -> Result<Vec<String>> {
+    let source = existing(lp, "source", &p.source)?;
+    let target = existing(lp, "target", &p.target)?;
+    let regions = existing(lp, "regions", &p.regions)?;
+    let dir = lp.output_dir(&p.output_dir);
+    let (_, lines) =
+        crate::studies::run_transplant(p, &lp.path, [&source, &target, &regions], &dir)?;
+    Ok(lines)
+}
+
+/// The keys a Sobol or Morris problem shares.
+struct GlobalKeys<'a> {
+    skeleton: &'a Option<PathBuf>,
+    preset: &'a Option<String>,
+    regions: &'a Option<PathBuf>,
+    level: f64,
+    output: crate::sensitivity::Output,
+    gait: GaitDeg,
+    steps: usize,
+    pivot: Option<[f64; 2]>,
+}
+
+fn global_spec(lp: &LoadedProblem, k: GlobalKeys<'_>) -> Result<crate::sensitivity::FinSpec> {
+    let skel = match k.skeleton {
+        Some(s) => Some(existing(lp, "skeleton", s)?),
+        None => None,
+    };
+    let base = crate::studies::global_base(skel.as_deref(), k.preset.as_deref())?;
+    let regions = match k.regions {
+        Some(r) => Some((
+            crate::regions::RegionSet::read(&existing(lp, "regions", r)?)?,
+            k.level,
+        )),
+        None => None,
+    };
+    Ok(crate::sensitivity::FinSpec {
+        base,
+        gait: k.gait.into(),
+        output: k.output,
+        regions,
+        samples: k.steps,
+        pivot: k.pivot,
+    })
+}
+
+fn run_sobol(lp: &LoadedProblem, p: &crate::studies::SobolProblem) -> Result<Vec<String>> {
+    let spec = global_spec(
+        lp,
+        GlobalKeys {
+            skeleton: &p.skeleton,
+            preset: &p.preset,
+            regions: &p.regions,
+            level: p.level,
+            output: p.output,
+            gait: p.gait,
+            steps: p.steps,
+            pivot: p.pivot,
+        },
+    )?;
+    let factors = crate::sobol::parse_ranges(&p.ranges)?;
+    let settings = crate::sobol::SobolSettings {
+        samples: p.samples,
+        bootstrap: p.bootstrap,
+        confidence: p.confidence,
+        seed: p.seed,
+    };
+    let dir = lp.output_dir(&p.output_dir);
+    let (_, mut lines) = crate::studies::run_sobol(spec, &factors, &settings, &dir)?;
+    if !p.title.is_empty() {
+        lines.insert(0, p.title.clone());
+    }
+    Ok(lines)
+}
+
+fn run_morris(lp: &LoadedProblem, p: &crate::studies::MorrisProblem) -> Result<Vec<String>> {
+    let spec = global_spec(
+        lp,
+        GlobalKeys {
+            skeleton: &p.skeleton,
+            preset: &p.preset,
+            regions: &p.regions,
+            level: p.level,
+            output: p.output,
+            gait: p.gait,
+            steps: p.steps,
+            pivot: p.pivot,
+        },
+    )?;
+    let factors = crate::sobol::parse_ranges(&p.ranges)?;
+    let settings = crate::sobol::MorrisSettings {
+        trajectories: p.trajectories,
+        levels: p.levels,
+        seed: p.seed,
+    };
+    let dir = lp.output_dir(&p.output_dir);
+    let (_, mut lines) = crate::studies::run_morris(spec, &factors, &settings, &dir)?;
+    if !p.title.is_empty() {
+        lines.insert(0, p.title.clone());
+    }
+    Ok(lines)
 }
 
 fn run_simulate(lp: &LoadedProblem, p: &SimulateProblem) -> Result<Vec<String>> {

@@ -1,5 +1,7 @@
 //! One module per command: its clap arguments and its handler.
 
+pub mod irjp;
+pub mod sensitivity;
 pub mod simulate;
 pub mod skeleton;
 

@@ -4,4 +4,8 @@ mod common;
 mod core_cli;
 mod core_input;
 mod core_model;
+mod irjp;
 mod props;
+mod sensitivity;
+mod sobol;
+mod transplant;

@@ -1,0 +1,225 @@
+//! `raygait sensitivity local|sobol|morris`: how the IRJP and the gait
+//! inputs move strain, displacement and the largest feasible amplitude.
+
+use super::irjp::parse_pair;
+use super::simulate::{load, SkeletonInput};
+use clap::{Args, Subcommand};
+use raygait::gait::Gait;
+use raygait::regions::RegionSet;
+use raygait::sensitivity::{FinSpec, LocalSettings, MapObjective, Output};
+use raygait::sobol::{parse_ranges, MorrisSettings, SobolSettings};
+use raygait::studies::{global_base, run_local, run_morris, run_sobol};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Subcommand)]
+pub enum SensitivityCmd {
+    /// Derivatives with respect to the IRJP angle and spacing, and the
+    /// per-joint gradient map of peak strain.
+    Local(LocalArgs),
+    /// Sobol first-order and total indices with bootstrap intervals.
+    Sobol(SobolArgs),
+    /// Morris elementary effects (mu*, sigma).
+    Morris(MorrisArgs),
+}
+
+/// The gait; every input defaults to the cownose ray's Table 1 value.
+#[derive(Args)]
+pub struct GaitArgs {
+    /// theta_max (degrees).
+    #[arg(long, default_value_t = 1.45, allow_hyphen_values = true)]
+    theta_max: f64,
+    /// Nc.
+    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+    nc: f64,
+    /// Ns.
+    #[arg(long, default_value_t = 0.2, allow_hyphen_values = true)]
+    ns: f64,
+    /// delta (degrees).
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    delta: f64,
+    /// Phase offset (cycles).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    phase: f64,
+    /// Samples per cycle.
+    #[arg(long, default_value_t = 100)]
+    steps: usize,
+}
+
+impl GaitArgs {
+    fn gait(&self) -> Gait {
+        Gait::from_degrees(self.theta_max, self.nc, self.ns, self.delta, self.phase)
+    }
+}
+
+/// Region limits.
+#[derive(Args)]
+pub struct RegionArgs {
+    /// Region file of failure-strain limits.
+    #[arg(long)]
+    regions: Option<PathBuf>,
+    /// Level k: limit = mean - k*SD.
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_hyphen_values = true,
+        requires = "regions"
+    )]
+    level: f64,
+}
+
+impl RegionArgs {
+    fn read(&self) -> anyhow::Result<Option<(RegionSet, f64)>> {
+        Ok(match &self.regions {
+            Some(p) => Some((RegionSet::read(p)?, self.level)),
+            None => None,
+        })
+    }
+}
+
+#[derive(Args)]
+pub struct LocalArgs {
+    #[command(flatten)]
+    input: SkeletonInput,
+    #[command(flatten)]
+    gait: GaitArgs,
+    #[command(flatten)]
+    regions: RegionArgs,
+    /// Pivot of the pattern parameters as u,v.
+    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
+    pivot: Option<[f64; 2]>,
+    /// What the joint map differentiates.
+    #[arg(long, value_enum, default_value_t = MapObjective::Max)]
+    objective: MapObjective,
+    /// Write local.json, joint_map.csv and joint_map.svg/png here.
+    #[arg(long)]
+    out_dir: Option<PathBuf>,
+    /// Print the JSON report instead of the summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The fin model of a global study.
+#[derive(Args)]
+pub struct ModelArgs {
+    /// Skeleton file (IRJP factors `alpha`, `spacing`).
+    #[arg(long, conflicts_with = "preset")]
+    skeleton: Option<PathBuf>,
+    /// Generator preset instead (IRJP factors `irjp_alpha`, `irjp_gamma`,
+    /// `segment_length`).
+    #[arg(long, value_parser = ["cownose", "atlantic"])]
+    preset: Option<String>,
+    #[command(flatten)]
+    gait: GaitArgs,
+    #[command(flatten)]
+    regions: RegionArgs,
+    /// Factor ranges: name=lo:hi,... (gait: theta_max, nc, ns, delta,
+    /// phase; skeleton file: alpha, spacing; preset: irjp_alpha,
+    /// irjp_gamma, segment_length). Angles in degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    range: String,
+    /// The output studied.
+    #[arg(long, value_enum, default_value_t = Output::PeakStrain)]
+    output: Output,
+    /// Pivot of the pattern as u,v.
+    #[arg(long, value_parser = parse_pair, allow_hyphen_values = true)]
+    pivot: Option<[f64; 2]>,
+    /// Output folder.
+    #[arg(long)]
+    out_dir: PathBuf,
+}
+
+impl ModelArgs {
+    fn spec(&self) -> anyhow::Result<FinSpec> {
+        Ok(FinSpec {
+            base: global_base(self.skeleton.as_deref(), self.preset.as_deref())?,
+            gait: self.gait.gait(),
+            output: self.output,
+            regions: self.regions.read()?,
+            samples: self.gait.steps,
+            pivot: self.pivot,
+        })
+    }
+}
+
+#[derive(Args)]
+pub struct SobolArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Base samples N (evaluations N (k + 2)); a power of two.
+    #[arg(long, default_value_t = 1024)]
+    samples: usize,
+    /// Bootstrap resamples.
+    #[arg(long, default_value_t = 1000)]
+    bootstrap: usize,
+    /// Interval confidence.
+    #[arg(long, default_value_t = 0.95)]
+    confidence: f64,
+    /// Bootstrap seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+#[derive(Args)]
+pub struct MorrisArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Trajectories r (evaluations r (k + 1)).
+    #[arg(long, default_value_t = 20)]
+    trajectories: usize,
+    /// Grid levels p (even).
+    #[arg(long, default_value_t = 4)]
+    levels: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+/// Runs a `sensitivity` subcommand.
+pub fn run(c: SensitivityCmd) -> anyhow::Result<ExitCode> {
+    let lines = match c {
+        SensitivityCmd::Local(a) => {
+            let (skel, _) = load(&a.input)?;
+            let mut settings = LocalSettings::new(a.gait.gait());
+            settings.samples = a.gait.steps;
+            settings.pivot = a.pivot;
+            settings.objective = a.objective;
+            let regions = a.regions.read()?;
+            let (rep, lines) = run_local(
+                &skel,
+                &a.input.skeleton,
+                &settings,
+                regions.as_ref().map(|(s, k)| (s, *k)),
+                a.out_dir.as_deref(),
+            )?;
+            if a.json {
+                vec![serde_json::to_string_pretty(&rep)?]
+            } else {
+                lines
+            }
+        }
+        SensitivityCmd::Sobol(a) => {
+            let factors = parse_ranges(&a.model.range)?;
+            let settings = SobolSettings {
+                samples: a.samples,
+                bootstrap: a.bootstrap,
+                confidence: a.confidence,
+                seed: a.seed,
+            };
+            run_sobol(a.model.spec()?, &factors, &settings, &a.model.out_dir)?.1
+        }
+        SensitivityCmd::Morris(a) => {
+            let factors = parse_ranges(&a.model.range)?;
+            let settings = MorrisSettings {
+                trajectories: a.trajectories,
+                levels: a.levels,
+                seed: a.seed,
+            };
+            run_morris(a.model.spec()?, &factors, &settings, &a.model.out_dir)?.1
+        }
+    };
+    for l in lines {
+        println!("{l}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
