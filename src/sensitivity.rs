@@ -776,9 +776,13 @@ pub enum Output {
 /// What the skeleton of a [`FinModel`] starts from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Base {
-    /// A given skeleton and its file; IRJP factors `alpha`, `spacing`.
+    /// A given skeleton and its file: `alpha` and `spacing` move its joints
+    /// along their radials (`irjp::Pattern`; small changes only, the
+    /// topology is kept).
     Skeleton(Box<Skeleton>, PathBuf),
-    /// Generator inputs; IRJP factors `irjp_alpha`, `irjp_gamma`, `segment_length`.
+    /// Generator inputs: `alpha` is added to `irjp_alpha_deg`, `spacing`
+    /// multiplies `segment_length`, `irjp_gamma` replaces `irjp_gamma`; the
+    /// skeleton is regenerated (joints and segments may appear or vanish).
     Synth(Box<SynthParams>),
 }
 
@@ -787,15 +791,13 @@ enum Kind {
     Gait(usize),
     Alpha,
     Spacing,
-    SynthAlpha,
     SynthGamma,
-    SynthSegment,
 }
 
 /// Factor names a [`FinModel`] knows, with their units.
 pub const FACTOR_NAMES: &str = "gait: theta_max (deg), nc, ns, delta (deg), phase (cycles); \
-pattern on a skeleton: alpha (deg, rotation of the joint lines), spacing (factor); \
-generator (--preset): irjp_alpha (deg), irjp_gamma, segment_length (mm)";
+IRJP: alpha (deg, rotation of the joint lines), spacing (factor on the joint-line spacing); \
+generator (--preset) only: irjp_gamma";
 
 /// The inputs of a [`FinModel`] besides its factors.
 #[derive(Debug, Clone, PartialEq)]
@@ -841,11 +843,9 @@ impl<'a> FinModel<'a> {
                 "ns" => Kind::Gait(2),
                 "delta" => Kind::Gait(3),
                 "phase" => Kind::Gait(4),
-                "alpha" if !synth => Kind::Alpha,
-                "spacing" if !synth => Kind::Spacing,
-                "irjp_alpha" if synth => Kind::SynthAlpha,
+                "alpha" => Kind::Alpha,
+                "spacing" => Kind::Spacing,
                 "irjp_gamma" if synth => Kind::SynthGamma,
-                "segment_length" if synth => Kind::SynthSegment,
                 other => {
                     return Err(Error::setting(
                         "range",
@@ -935,9 +935,9 @@ impl<'a> FinModel<'a> {
                 let mut p = (**p0).clone();
                 for (k, &v) in self.kinds.iter().zip(x) {
                     match k {
-                        Kind::SynthAlpha => p.irjp_alpha_deg = v,
+                        Kind::Alpha => p.irjp_alpha_deg += v,
+                        Kind::Spacing => p.segment_length *= v,
                         Kind::SynthGamma => p.irjp_gamma = v,
-                        Kind::SynthSegment => p.segment_length = v,
                         _ => {}
                     }
                 }

@@ -236,7 +236,7 @@ where
             Err(e) => Err(Error::setting(
                 "model",
                 format!(
-                    "at {}: {e} (narrow the ranges so every point is valid)",
+                    "at {}: {e} (narrow the ranges so every point is valid; on a skeleton file the IRJP factors allow only small changes, a generator preset allows wide ones)",
                     describe(factors, x)
                 ),
             )),

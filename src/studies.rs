@@ -798,8 +798,8 @@ fn transplant_lines(rep: &TransplantReport, p: &TransplantProblem, dir: &Path) -
 }
 
 /// The skeleton a global study starts from: `skeleton` (a file; IRJP
-/// factors `alpha`, `spacing`) or `preset` (the generator; IRJP factors
-/// `irjp_alpha`, `irjp_gamma`, `segment_length`), exactly one.
+/// factors move its joints) or `preset` (the generator, regenerated at
+/// every point), exactly one (see `sensitivity::Base`).
 pub fn global_base(
     skeleton: Option<&Path>,
     preset_name: Option<&str>,

@@ -102,11 +102,13 @@ pub struct LocalArgs {
 /// The fin model of a global study.
 #[derive(Args)]
 pub struct ModelArgs {
-    /// Skeleton file (IRJP factors `alpha`, `spacing`).
+    /// Skeleton file: `alpha` and `spacing` move its joints along their
+    /// radials (small changes only, about +-1 degree).
     #[arg(long, conflicts_with = "preset")]
     skeleton: Option<PathBuf>,
-    /// Generator preset instead (IRJP factors `irjp_alpha`, `irjp_gamma`,
-    /// `segment_length`).
+    /// Generator preset instead: `alpha` is added to its IRJP angle,
+    /// `spacing` scales its segment length, and the skeleton is regenerated
+    /// at every point (wide ranges work).
     #[arg(long, value_parser = ["cownose", "atlantic"])]
     preset: Option<String>,
     #[command(flatten)]
@@ -114,8 +116,8 @@ pub struct ModelArgs {
     #[command(flatten)]
     regions: RegionArgs,
     /// Factor ranges: name=lo:hi,... (gait: theta_max, nc, ns, delta,
-    /// phase; skeleton file: alpha, spacing; preset: irjp_alpha,
-    /// irjp_gamma, segment_length). Angles in degrees.
+    /// phase; IRJP: alpha, spacing; preset only: irjp_gamma). Angles in
+    /// degrees, e.g. theta_max=1:2,alpha=-10:10.
     #[arg(long, allow_hyphen_values = true)]
     range: String,
     /// The output studied.

@@ -435,7 +435,7 @@ fn the_fin_model_reproduces_direct_evaluations_and_refuses_bad_factors() {
     assert_eq!(model.eval(&[1.7, 0.1]).expect("eval"), wt.max_peak_strain());
     for (factors, why) in [
         (
-            vec![f("irjp_alpha", 0.0, 1.0)],
+            vec![f("irjp_gamma", 0.0, 1.0)],
             "not a factor of a skeleton file",
         ),
         (vec![f("nc", 0.0, 1.0), f("nc", 0.0, 2.0)], "twice"),

@@ -300,7 +300,7 @@ fn sensitivity_sobol_and_morris_cli_write_their_outputs() {
             "--preset",
             "atlantic",
             "--range",
-            "theta_max=1:3,irjp_alpha=-20:20",
+            "theta_max=1:3,alpha=-20:20",
             "--output",
             "edge-displacement",
             "--trajectories",
@@ -313,7 +313,7 @@ fn sensitivity_sobol_and_morris_cli_write_their_outputs() {
         None,
     );
     assert_eq!(code, 0, "{stderr}");
-    assert!(stdout.contains("irjp_alpha"), "{stdout}");
+    assert!(stdout.contains("alpha"), "{stdout}");
     assert!(dir.join("morris.csv").is_file() && dir.join("morris.png").is_file());
     let (code, _, stderr) = raygait(
         &[
@@ -322,12 +322,49 @@ fn sensitivity_sobol_and_morris_cli_write_their_outputs() {
             "--skeleton",
             skel.to_str().expect("path"),
             "--range",
-            "irjp_alpha=0:10",
+            "alpha=-10:10",
             "--out-dir",
             dir.to_str().expect("path"),
         ],
         None,
     );
     assert_eq!(code, 1);
-    assert!(stderr.contains("irjp_alpha"), "{stderr}");
+    assert!(
+        stderr.contains("alpha = ") && stderr.contains("generator preset allows wide"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn sobol_and_morris_problem_files_run_and_refuse_unknown_keys() {
+    let dir = temp_dir("sobol-problem");
+    let regions = shipped("data/regions/cownose.toml").display().to_string();
+    let sobol = format!(
+        "kind = \"sobol\"\npreset = \"cownose\"\nregions = \"{regions}\"\noutput = \"exceed_area\"\n\
+         ranges = \"theta_max=1:3,alpha=-10:10\"\nsteps = 20\nsamples = 16\nbootstrap = 20\n\
+         output_dir = \"{}\"\n[gait]\ntheta_max_deg = 1.45\nnc = 0.2\nns = 0.2\ndelta_deg = 0.5\n",
+        dir.join("s").display()
+    );
+    let morris_text = format!(
+        "kind = \"morris\"\nskeleton = \"{}\"\noutput = \"peak_strain\"\n\
+         ranges = \"nc=0:1,alpha=-0.2:0.2\"\nsteps = 20\ntrajectories = 3\n\
+         output_dir = \"{}\"\n[gait]\ntheta_max_deg = 1.45\nnc = 0.2\nns = 0.2\ndelta_deg = 0.5\n",
+        shipped("data/skeletons/cownose.csv").display(),
+        dir.join("m").display()
+    );
+    for (name, text, out) in [
+        ("s.toml", &sobol, "s/sobol.json"),
+        ("m.toml", &morris_text, "m/morris.json"),
+    ] {
+        let p = dir.join(name);
+        std::fs::write(&p, text).expect("write");
+        let (code, _, stderr) = raygait(&["run", p.to_str().expect("path")], None);
+        assert_eq!(code, 0, "{name}: {stderr}");
+        assert!(dir.join(out).is_file(), "{out}");
+        let bad = dir.join(format!("bad-{name}"));
+        std::fs::write(&bad, text.replace("steps = 20", "steps = 20\nstep = 3")).expect("write");
+        let (code, _, stderr) = raygait(&["run", bad.to_str().expect("path")], None);
+        assert_eq!(code, 1);
+        assert!(stderr.contains("unknown field `step`"), "{stderr}");
+    }
 }
