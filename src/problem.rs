@@ -169,8 +169,14 @@ fn run_transplant(
     let target = existing(lp, "target", &p.target)?;
     let regions = existing(lp, "regions", &p.regions)?;
     let dir = lp.output_dir(&p.output_dir);
-    let (_, lines) =
-        crate::studies::run_transplant(p, &lp.path, [&source, &target, &regions], &dir)?;
+    let oracle = crate::studies::default_oracle(&p.part1.into(), p.steps);
+    let (_, lines) = crate::studies::run_transplant(
+        p,
+        &lp.path,
+        [&source, &target, &regions],
+        oracle.as_ref(),
+        &dir,
+    )?;
     Ok(lines)
 }
 
@@ -231,7 +237,9 @@ fn run_sobol(lp: &LoadedProblem, p: &crate::studies::SobolProblem) -> Result<Vec
         seed: p.seed,
     };
     let dir = lp.output_dir(&p.output_dir);
-    let (_, mut lines) = crate::studies::run_sobol(spec, &factors, &settings, &dir)?;
+    let oracle = crate::studies::default_oracle(&spec.gait, spec.samples);
+    let (_, mut lines) =
+        crate::studies::run_sobol(spec, &factors, &settings, oracle.as_ref(), &dir)?;
     if !p.title.is_empty() {
         lines.insert(0, p.title.clone());
     }
@@ -259,7 +267,9 @@ fn run_morris(lp: &LoadedProblem, p: &crate::studies::MorrisProblem) -> Result<V
         seed: p.seed,
     };
     let dir = lp.output_dir(&p.output_dir);
-    let (_, mut lines) = crate::studies::run_morris(spec, &factors, &settings, &dir)?;
+    let oracle = crate::studies::default_oracle(&spec.gait, spec.samples);
+    let (_, mut lines) =
+        crate::studies::run_morris(spec, &factors, &settings, oracle.as_ref(), &dir)?;
     if !p.title.is_empty() {
         lines.insert(0, p.title.clone());
     }

@@ -5,11 +5,12 @@
 //! returns the lines to show the user. `problem` reads them from TOML;
 //! the CLI builds them from flags.
 //!
-//! The largest feasible amplitude is asked of an [`AmplitudeOracle`]; these
-//! jobs use [`BisectionAmplitude`] (see `amplitude`), built in one place,
-//! [`default_oracle`], so a better oracle can replace it there.
+//! The largest feasible amplitude is asked of an [`AmplitudeOracle`] that
+//! every job takes as an argument. Callers (the CLI, `problem`) build it
+//! with [`default_oracle`], the one place to plug in another oracle; today
+//! it is [`BisectionAmplitude`] (see `amplitude`).
 
-use crate::amplitude::{AmplitudeOracle, AmplitudeSolution, BisectionAmplitude};
+use crate::amplitude::{AmplitudeOracle, BisectionAmplitude};
 use crate::error::{Error, Result};
 use crate::gait::{Gait, GaitDeg};
 use crate::io::write_atomic;
@@ -35,11 +36,14 @@ use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The amplitude oracle every study here uses for `gait`'s family
-/// (Nc, Ns, phase and delta/theta_max of `gait`). Replace this one
+/// The amplitude oracle the CLI and problem files use around `gait`
+/// (here: Nc, Ns, phase and delta/theta_max of `gait` held fixed, theta_max
+/// searched), evaluating `samples` phases per cycle. Replace this one
 /// function to plug in another oracle.
-pub fn default_oracle(gait: &Gait) -> BisectionAmplitude {
-    BisectionAmplitude::for_gait(gait)
+pub fn default_oracle(gait: &Gait, samples: usize) -> Box<dyn AmplitudeOracle> {
+    let mut o = BisectionAmplitude::for_gait(gait);
+    o.samples = samples;
+    Box::new(o)
 }
 
 fn json<T: Serialize>(v: &T) -> Result<String> {
@@ -48,7 +52,7 @@ fn json<T: Serialize>(v: &T) -> Result<String> {
 
 fn unit_of(output: Output) -> &'static str {
     match output {
-        Output::PeakStrain => "strain (fraction)",
+        Output::PeakStrain => "strain",
         Output::ExceedArea => "area fraction",
         Output::EdgeDisplacement | Output::Amplitude => "mm",
     }
@@ -78,11 +82,11 @@ pub fn run_sobol(
     spec: FinSpec,
     factors: &[Factor],
     settings: &SobolSettings,
+    oracle: &dyn AmplitudeOracle,
     dir: &Path,
 ) -> Result<(SobolResult, Vec<String>)> {
     let (output, gait) = (spec.output, spec.gait);
-    let oracle = default_oracle(&gait);
-    let model = FinModel::new(spec, factors, Some(&oracle as &dyn AmplitudeOracle))?;
+    let model = FinModel::new(spec, factors, Some(oracle))?;
     let result = sobol_indices(factors, settings, |x| model.eval(x))?;
     let body = GlobalJson {
         output: output_name(output),
@@ -122,11 +126,11 @@ pub fn run_morris(
     spec: FinSpec,
     factors: &[Factor],
     settings: &MorrisSettings,
+    oracle: &dyn AmplitudeOracle,
     dir: &Path,
 ) -> Result<(MorrisResult, Vec<String>)> {
     let (output, gait) = (spec.output, spec.gait);
-    let oracle = default_oracle(&gait);
-    let model = FinModel::new(spec, factors, Some(&oracle as &dyn AmplitudeOracle))?;
+    let model = FinModel::new(spec, factors, Some(oracle))?;
     let result = morris(factors, settings, |x| model.eval(x))?;
     let body = GlobalJson {
         output: output_name(output),
@@ -166,16 +170,10 @@ pub fn run_local(
     source: &Path,
     settings: &LocalSettings,
     regions: Option<(&RegionSet, f64)>,
+    oracle: &dyn AmplitudeOracle,
     dir: Option<&Path>,
 ) -> Result<(LocalReport, Vec<String>)> {
-    let oracle = default_oracle(&settings.gait);
-    let rep = local_sensitivity(
-        skel,
-        source,
-        settings,
-        regions,
-        Some(&oracle as &dyn AmplitudeOracle),
-    )?;
+    let rep = local_sensitivity(skel, source, settings, regions, Some(oracle))?;
     let d = |v: &crate::sensitivity::Derivatives, unit: &str, scale: f64| {
         format!(
             "{:.5}{unit}  d/dalpha {:+.5e}{unit}/deg  d/dspacing {:+.5e}{unit}",
@@ -400,8 +398,8 @@ fn run_case(
 pub struct SweepPoint {
     /// alpha (deg).
     pub alpha_deg: f64,
-    /// The oracle's answer; `null` when the skeleton was refused.
-    pub amplitude: Option<AmplitudeSolution>,
+    /// Largest feasible amplitude (mm); `null` when the skeleton was refused.
+    pub amplitude_mm: Option<f64>,
     /// S of the swept skeleton.
     pub max_segments: Option<usize>,
     /// Why the skeleton was refused.
@@ -433,8 +431,8 @@ pub struct TransplantReport {
     pub part1: [CaseResult; 2],
     /// Part 2: transplant under `part2`.
     pub part2: CaseResult,
-    /// Largest feasible amplitude of the target under `part1`'s family.
-    pub target_amplitude: AmplitudeSolution,
+    /// Largest feasible amplitude of the target (mm).
+    pub target_amplitude_mm: f64,
     /// Part 3.
     pub sweep: Vec<SweepPoint>,
     /// Sweep method.
@@ -474,11 +472,13 @@ fn preset(name: &str) -> Result<SynthParams> {
 }
 
 /// Runs the transplant study: `p` read from `problem_file`, paths already
-/// resolved into `source`, `target`, `regions`; writes to `dir`.
+/// resolved into `source`, `target`, `regions`; the largest feasible
+/// amplitudes (target and sweep) from `oracle`; writes to `dir`.
 pub fn run_transplant(
     p: &TransplantProblem,
     problem_file: &Path,
     paths: [&Path; 3],
+    oracle: &dyn AmplitudeOracle,
     dir: &Path,
 ) -> Result<(TransplantReport, Vec<String>)> {
     let [source_path, target_path, regions_path] = paths;
@@ -498,9 +498,8 @@ pub fn run_transplant(
     let real = run_case("target, part 1 gait", &target, g1, &set, p.level, p.steps)?;
     let moved = run_case("transplant, part 1 gait", &skel, g1, &set, p.level, p.steps)?;
     let part2 = run_case("transplant, part 2 gait", &skel, g2, &set, p.level, p.steps)?;
-    let mut oracle = default_oracle(&g1);
-    oracle.samples = p.steps;
-    let target_amplitude = oracle.solve(&target, &Limits::new(&target, &set, p.level)?)?;
+    let target_amplitude_mm =
+        oracle.max_amplitude(&target, &Limits::new(&target, &set, p.level)?)?;
     let mut sweep = Vec::new();
     if let Some(sw) = &p.sweep {
         for &a in &sw.alpha_deg {
@@ -526,14 +525,14 @@ pub fn run_transplant(
                     let lim = Limits::new(&s, &set, p.level)?;
                     SweepPoint {
                         alpha_deg: a,
-                        amplitude: Some(oracle.solve(&s, &lim)?),
+                        amplitude_mm: Some(oracle.max_amplitude(&s, &lim)?),
                         max_segments: Some(s.max_segments()),
                         refused: None,
                     }
                 }
                 Err(e) => SweepPoint {
                     alpha_deg: a,
-                    amplitude: None,
+                    amplitude_mm: None,
                     max_segments: None,
                     refused: Some(e.to_string()),
                 },
@@ -552,7 +551,7 @@ pub fn run_transplant(
         transplant: t,
         part1: [real, moved],
         part2,
-        target_amplitude,
+        target_amplitude_mm,
         sweep,
         sweep_method: p.sweep.as_ref().map(|s| s.method),
         paper: p.paper,
@@ -593,23 +592,16 @@ fn write_transplant(
     ]);
     write_atomic(&dir.join("transplant.csv"), skel.to_csv(&header).as_bytes())?;
     write_atomic(&dir.join("summary.json"), json(rep)?.as_bytes())?;
-    let mut csv =
-        String::from("alpha_deg,amplitude_mm,theta_max_deg,status,max_segments,refused\n");
+    let mut csv = String::from("alpha_deg,amplitude_mm,max_segments,refused\n");
     for s in &rep.sweep {
-        match (&s.amplitude, &s.refused) {
+        match (s.amplitude_mm, &s.refused) {
             (Some(a), _) => csv.push_str(&format!(
-                "{},{},{},{},{},\n",
+                "{},{a},{},\n",
                 s.alpha_deg,
-                a.amplitude_mm,
-                a.theta_max.to_degrees(),
-                serde_json::to_value(a.status)
-                    .ok()
-                    .and_then(|v| v.as_str().map(String::from))
-                    .unwrap_or_default(),
                 s.max_segments.unwrap_or(0)
             )),
             (None, r) => csv.push_str(&format!(
-                "{},,,refused,,\"{}\"\n",
+                "{},,,\"{}\"\n",
                 s.alpha_deg,
                 r.clone().unwrap_or_default().replace('"', "'")
             )),
@@ -691,12 +683,12 @@ fn write_transplant(
         let ok: Vec<(f64, f64)> = rep
             .sweep
             .iter()
-            .filter_map(|s| s.amplitude.map(|a| (s.alpha_deg, a.amplitude_mm)))
+            .filter_map(|s| s.amplitude_mm.map(|a| (s.alpha_deg, a)))
             .collect();
         let refused: Vec<(f64, f64)> = rep
             .sweep
             .iter()
-            .filter(|s| s.amplitude.is_none())
+            .filter(|s| s.amplitude_mm.is_none())
             .map(|s| (s.alpha_deg, 0.0))
             .collect();
         let mut curves = vec![Curve {
@@ -719,8 +711,8 @@ fn write_transplant(
             y_label: "fin-tip amplitude, peak-to-peak (mm)".into(),
             curves,
             references: vec![(
-                format!("target ({:.0} mm)", rep.target_amplitude.amplitude_mm),
-                rep.target_amplitude.amplitude_mm,
+                format!("target ({:.0} mm)", rep.target_amplitude_mm),
+                rep.target_amplitude_mm,
                 RGBColor(31, 119, 180),
             )],
         };
@@ -773,16 +765,14 @@ fn transplant_lines(rep: &TransplantReport, p: &TransplantProblem, dir: &Path) -
     lines.push(row(&rep.part2, None));
     if !rep.sweep.is_empty() {
         lines.push(format!(
-            "largest feasible amplitude (fin tip, peak-to-peak; target: {:.1} mm):",
-            rep.target_amplitude.amplitude_mm
+            "largest feasible amplitude (target: {:.1} mm):",
+            rep.target_amplitude_mm
         ));
         for s in &rep.sweep {
-            match (&s.amplitude, &s.refused) {
+            match (s.amplitude_mm, &s.refused) {
                 (Some(a), _) => lines.push(format!(
-                    "  alpha {:+6.1} deg: {:7.1} mm at theta_max {:.3} deg (S = {})",
+                    "  alpha {:+6.1} deg: {a:7.1} mm (S = {})",
                     s.alpha_deg,
-                    a.amplitude_mm,
-                    a.theta_max.to_degrees(),
                     s.max_segments.unwrap_or(0)
                 )),
                 (None, r) => lines.push(format!(

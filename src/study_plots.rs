@@ -151,6 +151,10 @@ fn colorbar<DB: DrawingBackend>(
             let m = lo.abs().max(hi.abs());
             if !(0.01..1e4).contains(&m) {
                 format!("{:.1e}", v + 0.0)
+            } else if m >= 10.0 {
+                format!("{:.0}", v + 0.0)
+            } else if m >= 1.0 {
+                format!("{:.1}", v + 0.0)
             } else {
                 format!("{:.3}", v + 0.0)
             }

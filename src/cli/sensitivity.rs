@@ -8,7 +8,7 @@ use raygait::gait::Gait;
 use raygait::regions::RegionSet;
 use raygait::sensitivity::{FinSpec, LocalSettings, MapObjective, Output};
 use raygait::sobol::{parse_ranges, MorrisSettings, SobolSettings};
-use raygait::studies::{global_base, run_local, run_morris, run_sobol};
+use raygait::studies::{default_oracle, global_base, run_local, run_morris, run_sobol};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -187,11 +187,13 @@ pub fn run(c: SensitivityCmd) -> anyhow::Result<ExitCode> {
             settings.pivot = a.pivot;
             settings.objective = a.objective;
             let regions = a.regions.read()?;
+            let oracle = default_oracle(&settings.gait, settings.samples);
             let (rep, lines) = run_local(
                 &skel,
                 &a.input.skeleton,
                 &settings,
                 regions.as_ref().map(|(s, k)| (s, *k)),
+                oracle.as_ref(),
                 a.out_dir.as_deref(),
             )?;
             if a.json {
@@ -208,7 +210,9 @@ pub fn run(c: SensitivityCmd) -> anyhow::Result<ExitCode> {
                 confidence: a.confidence,
                 seed: a.seed,
             };
-            run_sobol(a.model.spec()?, &factors, &settings, &a.model.out_dir)?.1
+            let spec = a.model.spec()?;
+            let oracle = default_oracle(&spec.gait, spec.samples);
+            run_sobol(spec, &factors, &settings, oracle.as_ref(), &a.model.out_dir)?.1
         }
         SensitivityCmd::Morris(a) => {
             let factors = parse_ranges(&a.model.range)?;
@@ -217,7 +221,9 @@ pub fn run(c: SensitivityCmd) -> anyhow::Result<ExitCode> {
                 levels: a.levels,
                 seed: a.seed,
             };
-            run_morris(a.model.spec()?, &factors, &settings, &a.model.out_dir)?.1
+            let spec = a.model.spec()?;
+            let oracle = default_oracle(&spec.gait, spec.samples);
+            run_morris(spec, &factors, &settings, oracle.as_ref(), &a.model.out_dir)?.1
         }
     };
     for l in lines {
