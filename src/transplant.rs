@@ -19,6 +19,11 @@
 //!    merged into the segment before it; a gap that short with no segment
 //!    added is left unfilled. Radials already on or past the target margin
 //!    are kept as they are (the paper only adds segments) and counted.
+//!    With `trim`, they are cut instead where their path first leaves the
+//!    target (that crossing becomes the margin joint); a radial that leaves
+//!    within the shortest piece of its root is dropped. On the shipped
+//!    Atlantic/cownose pair trimming drops two root-corner radials, so R
+//!    could not be matched: `trim` is off by default.
 //! 2. Remove radials. With R_s source radials and R_t < R_s target radials,
 //!    radials round(i (R_s - 1)/(R_t - 1)), i = 0..R_t, are kept (evenly
 //!    spread, the first and last always kept). R_s < R_t is refused:
