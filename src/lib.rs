@@ -9,12 +9,14 @@
 //! degrees in files, on the command line and in reports.
 #![warn(missing_docs)]
 
+pub mod amplitude;
 pub mod envelope;
 pub mod envelope_plot;
 pub mod error;
 pub mod fastmath;
 pub mod gait;
 pub mod io;
+pub mod irjp;
 pub mod kinematics;
 pub mod maxamp;
 pub mod plot;
@@ -22,12 +24,17 @@ pub mod problem;
 pub mod regions;
 pub mod report;
 pub mod rigidity;
+pub mod sensitivity;
 pub mod skeleton;
+pub mod sobol;
 pub mod sqp;
 pub mod strainmap;
+pub mod studies;
+pub mod study_plots;
 pub mod swap;
 pub mod synth;
 pub mod tensile;
+pub mod transplant;
 pub mod vtk;
 
 pub use error::{Error, InputError, PolygonFault, Result};

@@ -45,6 +45,13 @@ enum Command {
     /// Check the rigid-segment / hinge-joint model on a radial scanned flat
     /// and deformed.
     Rigidity(cli::rigidity::RigidityArgs),
+    /// Change a skeleton's inter-radial joint pattern (rotate or space the
+    /// joint lines, slide joints) and write the new skeleton.
+    Irjp(cli::irjp::IrjpArgs),
+    /// IRJP and gait sensitivity: local derivatives and joint map, Sobol
+    /// indices, Morris effects.
+    #[command(subcommand)]
+    Sensitivity(cli::sensitivity::SensitivityCmd),
 }
 
 fn main() -> ExitCode {
@@ -57,6 +64,8 @@ fn main() -> ExitCode {
         Command::Skeleton(c) => cli::skeleton::run(c),
         Command::Limits(a) => cli::limits::run(a),
         Command::Rigidity(a) => cli::rigidity::run(a),
+        Command::Irjp(a) => cli::irjp::run(a),
+        Command::Sensitivity(c) => cli::sensitivity::run(c),
     };
     match result {
         Ok(code) => code,

@@ -32,6 +32,12 @@ pub enum Problem {
     Maxamp(MaxampProblem),
     /// An envelope over a grid of two gait inputs (see [`crate::envelope`]).
     Envelope(EnvelopeSetup),
+    /// The paper's planform perturbation (`studies::TransplantProblem`).
+    Transplant(crate::studies::TransplantProblem),
+    /// Sobol indices over gait and IRJP factors (`studies::SobolProblem`).
+    Sobol(crate::studies::SobolProblem),
+    /// Morris effects over gait and IRJP factors (`studies::MorrisProblem`).
+    Morris(crate::studies::MorrisProblem),
 }
 
 /// `kind = "maxamp"`: the largest feasible amplitude of one skeleton.
@@ -212,7 +218,125 @@ pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
         Problem::Limits(p) => run_limits(lp, p),
         Problem::Maxamp(p) => run_maxamp(lp, p),
         Problem::Envelope(p) => run_envelope(lp, p),
+        Problem::Transplant(p) => run_transplant(lp, p),
+        Problem::Sobol(p) => run_sobol(lp, p),
+        Problem::Morris(p) => run_morris(lp, p),
     }
+}
+
+fn run_transplant(
+    lp: &LoadedProblem,
+    p: &crate::studies::TransplantProblem,
+) -> Result<Vec<String>> {
+    let source = missing(lp, "source", &p.source)?;
+    let target = missing(lp, "target", &p.target)?;
+    let regions = missing(lp, "regions", &p.regions)?;
+    let dir = lp.output_dir(&p.output_dir);
+    let oracle = crate::studies::default_oracle(&p.part1.into(), p.steps);
+    let (_, lines) = crate::studies::run_transplant(
+        p,
+        &lp.path,
+        [&source, &target, &regions],
+        oracle.as_ref(),
+        &dir,
+    )?;
+    Ok(lines)
+}
+
+/// The keys a Sobol or Morris problem shares.
+struct GlobalKeys<'a> {
+    skeleton: &'a Option<PathBuf>,
+    preset: &'a Option<String>,
+    regions: &'a Option<PathBuf>,
+    level: f64,
+    output: crate::sensitivity::Output,
+    gait: GaitDeg,
+    steps: usize,
+    pivot: Option<[f64; 2]>,
+}
+
+fn global_spec(lp: &LoadedProblem, k: GlobalKeys<'_>) -> Result<crate::sensitivity::FinSpec> {
+    let skel = match k.skeleton {
+        Some(s) => Some(missing(lp, "skeleton", s)?),
+        None => None,
+    };
+    let base = crate::studies::global_base(skel.as_deref(), k.preset.as_deref())?;
+    let regions = match k.regions {
+        Some(r) => Some((
+            crate::regions::RegionSet::read(&missing(lp, "regions", r)?)?,
+            k.level,
+        )),
+        None => None,
+    };
+    Ok(crate::sensitivity::FinSpec {
+        base,
+        gait: k.gait.into(),
+        output: k.output,
+        regions,
+        samples: k.steps,
+        pivot: k.pivot,
+    })
+}
+
+fn run_sobol(lp: &LoadedProblem, p: &crate::studies::SobolProblem) -> Result<Vec<String>> {
+    let spec = global_spec(
+        lp,
+        GlobalKeys {
+            skeleton: &p.skeleton,
+            preset: &p.preset,
+            regions: &p.regions,
+            level: p.level,
+            output: p.output,
+            gait: p.gait,
+            steps: p.steps,
+            pivot: p.pivot,
+        },
+    )?;
+    let factors = crate::sobol::parse_ranges(&p.ranges)?;
+    let settings = crate::sobol::SobolSettings {
+        samples: p.samples,
+        bootstrap: p.bootstrap,
+        confidence: p.confidence,
+        seed: p.seed,
+    };
+    let dir = lp.output_dir(&p.output_dir);
+    let oracle = crate::studies::default_oracle(&spec.gait, spec.samples);
+    let (_, mut lines) =
+        crate::studies::run_sobol(spec, &factors, &settings, oracle.as_ref(), &dir)?;
+    if !p.title.is_empty() {
+        lines.insert(0, p.title.clone());
+    }
+    Ok(lines)
+}
+
+fn run_morris(lp: &LoadedProblem, p: &crate::studies::MorrisProblem) -> Result<Vec<String>> {
+    let spec = global_spec(
+        lp,
+        GlobalKeys {
+            skeleton: &p.skeleton,
+            preset: &p.preset,
+            regions: &p.regions,
+            level: p.level,
+            output: p.output,
+            gait: p.gait,
+            steps: p.steps,
+            pivot: p.pivot,
+        },
+    )?;
+    let factors = crate::sobol::parse_ranges(&p.ranges)?;
+    let settings = crate::sobol::MorrisSettings {
+        trajectories: p.trajectories,
+        levels: p.levels,
+        seed: p.seed,
+    };
+    let dir = lp.output_dir(&p.output_dir);
+    let oracle = crate::studies::default_oracle(&spec.gait, spec.samples);
+    let (_, mut lines) =
+        crate::studies::run_morris(spec, &factors, &settings, oracle.as_ref(), &dir)?;
+    if !p.title.is_empty() {
+        lines.insert(0, p.title.clone());
+    }
+    Ok(lines)
 }
 
 fn run_limits(lp: &LoadedProblem, p: &LimitsProblem) -> Result<Vec<String>> {

@@ -1,9 +1,11 @@
 //! One module per command: its clap arguments and its handler.
 
 pub mod envelope;
+pub mod irjp;
 pub mod limits;
 pub mod maxamp;
 pub mod rigidity;
+pub mod sensitivity;
 pub mod simulate;
 pub mod skeleton;
 
