@@ -34,12 +34,14 @@ const C4: f64 = -2.755_731_435_139_066_330_35e-7;
 const C5: f64 = 2.087_572_321_298_174_827_90e-9;
 const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 
-/// `(sin x, cos x)` for |x| < 1e5 (radians), without branches.
+/// Largest |x| (just inside pi/4) that [`sin_cos_small`] accepts: there
+/// the reduction of [`sin_cos`] is the identity, so both agree bit for bit.
+pub(crate) const SMALL: f64 = 0.785;
+
+/// `(sin x, cos x)` for |x| <= [`SMALL`]: the kernels alone, for callers
+/// that know their arguments are small and so skip the reduction.
 #[inline(always)]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    let kf = (x * INV_PIO2 + ROUND_MAGIC) - ROUND_MAGIC;
-    let q = (x * INV_PIO2 + ROUND_MAGIC).to_bits();
-    let r = (-kf).mul_add(PIO2_1T, (-kf).mul_add(PIO2_1, x));
+pub(crate) fn sin_cos_small(r: f64) -> (f64, f64) {
     let z = r * r;
     let ps = z.mul_add(
         z.mul_add(z.mul_add(z.mul_add(z.mul_add(S6, S5), S4), S3), S2),
@@ -51,6 +53,16 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     );
     let sr = (r * z).mul_add(ps, r);
     let cr = (z * z).mul_add(pc, (-0.5f64).mul_add(z, 1.0));
+    (sr, cr)
+}
+
+/// `(sin x, cos x)` for |x| < 1e5 (radians), without branches.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    let kf = (x * INV_PIO2 + ROUND_MAGIC) - ROUND_MAGIC;
+    let q = (x * INV_PIO2 + ROUND_MAGIC).to_bits();
+    let r = (-kf).mul_add(PIO2_1T, (-kf).mul_add(PIO2_1, x));
+    let (sr, cr) = sin_cos_small(r);
     let swap = q & 1 == 1;
     let (s0, c0) = if swap { (cr, sr) } else { (sr, cr) };
     let s_neg = q & 2 == 2;
@@ -90,5 +102,15 @@ mod tests {
         }
         let (s, c) = sin_cos(0.0);
         assert_eq!((s, c), (0.0, 1.0));
+    }
+
+    #[test]
+    fn small_path_is_bit_identical_to_the_full_one() {
+        let bits = |(s, c): (f64, f64)| (s.to_bits(), c.to_bits());
+        let n = 100_001;
+        let xs = (0..n).map(|i| -SMALL + 2.0 * SMALL * (i as f64) / (n as f64 - 1.0));
+        for x in xs.chain([-0.0, 0.0, SMALL, -SMALL]) {
+            assert_eq!(bits(sin_cos_small(x)), bits(sin_cos(x)), "x = {x}");
+        }
     }
 }

@@ -29,7 +29,7 @@
 //! sums in registers too and takes out one lane at each link's peak.
 
 use crate::error::{Error, Result};
-use crate::fastmath::sin_cos;
+use crate::fastmath::{sin_cos, sin_cos_small, SMALL};
 use crate::gait::{Gait, N_PARAMS};
 use crate::skeleton::Skeleton;
 use std::array;
@@ -368,11 +368,15 @@ impl<const W: usize> V<W> {
     }
 
     #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
+    fn sin_cos<const SMALL_ARGS: bool>(self) -> (Self, Self) {
         let mut s = [0.0; W];
         let mut c = [0.0; W];
         for l in 0..W {
-            (s[l], c[l]) = sin_cos(self.0[l]);
+            (s[l], c[l]) = if SMALL_ARGS {
+                sin_cos_small(self.0[l])
+            } else {
+                sin_cos(self.0[l])
+            };
         }
         (V(s), V(c))
     }
@@ -397,13 +401,24 @@ impl<const W: usize> Mul for V<W> {
 #[inline(always)]
 fn run_lanes<const W: usize>(ws: &mut Workspace, gait: &Gait) {
     prepare(ws, gait);
+    // Rows are numbered from 0 here: row s holds segment s + 1. A row's
+    // angles are bounded by |amp| + |shift|, which grows with s, so the
+    // rows below `small` never need the range reduction. Choosing per row,
+    // never per sample, keeps every value independent of the sampling.
+    let small = ws
+        .ang
+        .amp
+        .iter()
+        .zip(&ws.ang.shift)
+        .take_while(|(a, s)| a.abs() + s.abs() < SMALL)
+        .count();
     if ws.opts.record {
-        positions::<W, true>(ws);
+        positions::<W, true>(ws, small);
     } else {
-        positions::<W, false>(ws);
+        positions::<W, false>(ws, small);
     }
     if ws.opts.derivatives {
-        derivatives::<W>(ws, gait);
+        derivatives::<W>(ws, gait, small);
         link_gradients(ws, gait);
     }
 }
@@ -516,10 +531,15 @@ impl Cell {
     /// Moves `p` along the segment at angle theta and returns sin and cos
     /// of theta.
     #[inline(always)]
-    fn advance<const W: usize>(&self, cw: V<W>, sw: V<W>, p: &mut [V<W>; 3]) -> (V<W>, V<W>) {
+    fn advance<const W: usize, const SMALL_ARGS: bool>(
+        &self,
+        cw: V<W>,
+        sw: V<W>,
+        p: &mut [V<W>; 3],
+    ) -> (V<W>, V<W>) {
         let t = V::splat(self.asa).mul_add(cw, V::splat(self.shift));
         let t = V::splat(-self.aca).mul_add(sw, t);
-        let (st, ct) = t.sin_cos();
+        let (st, ct) = t.sin_cos::<SMALL_ARGS>();
         p[0] = V::splat(self.lsb).mul_add(ct, p[0]);
         p[1] = V::splat(self.lcb).mul_add(ct, p[1]);
         p[2] = V::splat(self.len).mul_add(st, p[2]);
@@ -578,14 +598,19 @@ impl Recorder<'_> {
 impl<const W: usize> Block<'_, W> {
     /// Rows `range`, which all have a link to the previous radial.
     #[inline(always)]
-    fn linked_rows<const REC: bool>(&mut self, c: &Cells, range: Range<usize>, p: &mut [V<W>; 3]) {
+    fn linked_rows<const SMALL_ARGS: bool, const REC: bool>(
+        &mut self,
+        c: &Cells,
+        range: Range<usize>,
+        p: &mut [V<W>; 3],
+    ) {
         let (lo, hi) = (range.start, range.end);
         let stash = self.stash[3 * W * lo..3 * W * hi].chunks_exact_mut(3 * W);
         let peak = self.lane_peak[W * lo..W * hi].chunks_exact_mut(W);
         let at = self.lane_at[W * lo..W * hi].chunks_exact_mut(W);
         let rows = c.iter(range).zip(stash).zip(peak.zip(at));
         for (s, ((cell, st), (pk, at))) in (lo..hi).zip(rows) {
-            cell.advance(self.cw, self.sw, p);
+            cell.advance::<W, SMALL_ARGS>(self.cw, self.sw, p);
             let dx = p[0] - V::load(&st[..W]);
             let dy = p[1] - V::load(&st[W..2 * W]);
             let dz = p[2] - V::load(&st[2 * W..]);
@@ -622,11 +647,16 @@ impl<const W: usize> Block<'_, W> {
 
     /// Rows `range`, which have no link to the previous radial.
     #[inline(always)]
-    fn free_rows<const REC: bool>(&mut self, c: &Cells, range: Range<usize>, p: &mut [V<W>; 3]) {
+    fn free_rows<const SMALL_ARGS: bool, const REC: bool>(
+        &mut self,
+        c: &Cells,
+        range: Range<usize>,
+        p: &mut [V<W>; 3],
+    ) {
         let (lo, hi) = (range.start, range.end);
         let stash = self.stash[3 * W * lo..3 * W * hi].chunks_exact_mut(3 * W);
         for (s, (cell, st)) in (lo..hi).zip(c.iter(range).zip(stash)) {
-            cell.advance(self.cw, self.sw, p);
+            cell.advance::<W, SMALL_ARGS>(self.cw, self.sw, p);
             p[0].store(&mut st[..W]);
             p[1].store(&mut st[W..2 * W]);
             p[2].store(&mut st[2 * W..]);
@@ -639,7 +669,7 @@ impl<const W: usize> Block<'_, W> {
 
 /// Positions, margin z and link peaks (first pass).
 #[inline(always)]
-fn positions<const W: usize, const REC: bool>(ws: &mut Workspace) {
+fn positions<const W: usize, const REC: bool>(ws: &mut Workspace, small: usize) {
     let Workspace {
         radials: r_n,
         rows: s_n,
@@ -669,6 +699,7 @@ fn positions<const W: usize, const REC: bool>(ws: &mut Workspace) {
         let inv2 = &grid.inv_rest2[left..left + nl];
         lane_peak[..nl * W].fill(f64::NEG_INFINITY);
         lane_at[..nl * W].fill(0.0);
+        let (f1, f2) = (small.min(nl), small.clamp(nl, n));
         for k0 in (0..np).step_by(W) {
             let mut b = Block::<W> {
                 cw: V::load(&ang.cw[k0..]),
@@ -693,8 +724,10 @@ fn positions<const W: usize, const REC: bool>(ws: &mut Workspace) {
             if REC {
                 b.rec.joint(0, &p);
             }
-            b.linked_rows::<REC>(&c, 0..nl, &mut p);
-            b.free_rows::<REC>(&c, nl..n, &mut p);
+            b.linked_rows::<true, REC>(&c, 0..f1, &mut p);
+            b.linked_rows::<false, REC>(&c, f1..nl, &mut p);
+            b.free_rows::<true, REC>(&c, nl..f2, &mut p);
+            b.free_rows::<false, REC>(&c, f2..n, &mut p);
             p[2].store(&mut margin_z[r * np + k0..]);
         }
         for s in 0..nl {
@@ -746,7 +779,14 @@ impl<const W: usize> Chain<W> {
     }
 
     #[inline(always)]
-    fn rows(&mut self, c: &Cells, range: Range<usize>, cw: V<W>, sw: V<W>, e: &mut Ends) {
+    fn rows<const SMALL_ARGS: bool>(
+        &mut self,
+        c: &Cells,
+        range: Range<usize>,
+        cw: V<W>,
+        sw: V<W>,
+        e: &mut Ends,
+    ) {
         let sides = e.on_left[range.clone()]
             .iter()
             .zip(&e.on_right[range.clone()]);
@@ -754,7 +794,7 @@ impl<const W: usize> Chain<W> {
             let (sa, ca) = (V::splat(cell.sa), V::splat(cell.ca));
             let u = V::splat(-cell.ca).mul_add(sw, sa * cw);
             let v = ca.mul_add(cw, sa * sw);
-            let (st, ct) = cell.advance(cw, sw, &mut self.p);
+            let (st, ct) = cell.advance::<W, SMALL_ARGS>(cw, sw, &mut self.p);
             let s1 = V::splat(cell.s1);
             let (su, sv) = (s1 * u, s1 * v);
             let w = [su, sv, s1 * sv, s1];
@@ -799,7 +839,7 @@ fn factors(theta_max: f64, kr: f64, rows: usize) -> [f64; N_PARAMS] {
 /// Derivatives of margin z, and each link end's state at the link's peak
 /// sample (second pass).
 #[inline(always)]
-fn derivatives<const W: usize>(ws: &mut Workspace, gait: &Gait) {
+fn derivatives<const W: usize>(ws: &mut Workspace, gait: &Gait, small: usize) {
     let Workspace {
         radials: r_n,
         rows: s_n,
@@ -815,6 +855,7 @@ fn derivatives<const W: usize>(ws: &mut Workspace, gait: &Gait) {
         let c = Cells::of(grid, ang, s_n, r);
         let n = grid.segs[r];
         let f = factors(gait.theta_max, grid.kr[r], s_n);
+        let split = small.min(n);
         for k0 in (0..np).step_by(W) {
             let (cw, sw) = (V::<W>::load(&ang.cw[k0..]), V::<W>::load(&ang.sw[k0..]));
             let mut ch = Chain {
@@ -829,7 +870,8 @@ fn derivatives<const W: usize>(ws: &mut Workspace, gait: &Gait) {
                 rows: s_n,
                 ext,
             };
-            ch.rows(&c, 0..n, cw, sw, &mut e);
+            ch.rows::<true>(&c, 0..split, cw, sw, &mut e);
+            ch.rows::<false>(&c, split..n, cw, sw, &mut e);
             for p in 0..N_PARAMS {
                 let dz = V::splat(f[p]) * ch.d[2][SUM_OF[p]];
                 dz.store(&mut dmargin[(r * N_PARAMS + p) * np + k0..]);
