@@ -95,6 +95,8 @@ struct Grid {
     /// outputs land in padding that no accessor reads.
     tau: Vec<f64>,
     segs: Vec<usize>,
+    /// Index of the first link from each radial to the next.
+    link0: Vec<usize>,
     x0: Vec<f64>,
     y0: Vec<f64>,
     kr: Vec<f64>,
@@ -164,8 +166,12 @@ impl Workspace {
         let n = phases.len();
         let np = n.div_ceil(PAD) * PAD;
         let segs: Vec<usize> = (1..=r_n).map(|r| skel.segments(r)).collect();
+        let link0 = (0..r_n)
+            .map(|r| link_cell.partition_point(|&i| i < r * s_n))
+            .collect();
         let grid = Grid {
             tau: (0..np).map(|k| phases[k.min(n - 1)]).collect(),
+            link0,
             segs,
             x0: (1..=r_n).map(|r| skel.rest_joint(r, 0).x).collect(),
             y0: (1..=r_n).map(|r| skel.rest_joint(r, 0).y).collect(),
@@ -189,6 +195,7 @@ impl Workspace {
         };
         let d = opts.derivatives;
         let rec = opts.record;
+        let links = link_cell.len();
         Ok(Workspace {
             radials: r_n,
             rows: s_n,
@@ -200,12 +207,12 @@ impl Workspace {
             stash: vec![0.0; np * s_n * 3],
             lane_peak: vec![0.0; s_n * PAD],
             lane_at: vec![0.0; s_n * PAD],
-            ext: vec![0.0; if d { cells * 2 * EXT } else { 0 }],
+            ext: vec![0.0; if d { links * 2 * EXT } else { 0 }],
             peak: vec![0.0; cells],
             peak_at: vec![usize::MAX; cells + s_n],
             margin_z: vec![0.0; r_n * np],
             dmargin: vec![0.0; if d { r_n * N_PARAMS * np } else { 0 }],
-            dpeak: vec![0.0; if d { cells * N_PARAMS } else { 0 }],
+            dpeak: vec![0.0; if d { links * N_PARAMS } else { 0 }],
             rec_pos: vec![[0.0; 3]; if rec { n * (s_n + 1) * r_n } else { 0 }],
             rec_strain: vec![0.0; if rec { n * cells } else { 0 }],
         })
@@ -252,9 +259,8 @@ impl Workspace {
     /// Gradient of link `l`'s peak strain: the strain gradient at its peak
     /// sample (Danskin). Needs `derivatives`.
     pub fn peak_strain_gradient(&self, l: usize) -> [f64; N_PARAMS] {
-        let i = self.link_cell[l] * N_PARAMS;
         let mut g = [0.0; N_PARAMS];
-        g.copy_from_slice(&self.dpeak[i..i + N_PARAMS]);
+        g.copy_from_slice(&self.dpeak[l * N_PARAMS..(l + 1) * N_PARAMS]);
         g
     }
 
@@ -751,13 +757,13 @@ struct Chain<const W: usize> {
 
 /// Where the derivative pass leaves the link ends of one block of one
 /// radial: the peak samples of the links on either side, per row, and
-/// the cells that receive them.
+/// the first of those links.
 struct Ends<'a> {
     on_left: &'a [usize],
     on_right: &'a [usize],
     k0: usize,
-    cell0: usize,
-    rows: usize,
+    left0: usize,
+    right0: usize,
     ext: &'a mut [f64],
 }
 
@@ -812,12 +818,12 @@ impl<const W: usize> Chain<W> {
             // less than carrying every lane out.
             let l = kl.wrapping_sub(e.k0);
             if l < W {
-                let i = e.cell0 + s - e.rows;
+                let i = e.left0 + s;
                 self.lane(l, &mut e.ext[(2 * i + 1) * EXT..(2 * i + 2) * EXT]);
             }
             let l = kr.wrapping_sub(e.k0);
             if l < W {
-                let i = e.cell0 + s;
+                let i = e.right0 + s;
                 self.lane(l, &mut e.ext[2 * i * EXT..(2 * i + 1) * EXT]);
             }
         }
@@ -866,8 +872,8 @@ fn derivatives<const W: usize>(ws: &mut Workspace, gait: &Gait, small: usize) {
                 on_left: &peak_at[r * s_n..r * s_n + n],
                 on_right: &peak_at[(r + 1) * s_n..(r + 1) * s_n + n],
                 k0,
-                cell0: r * s_n,
-                rows: s_n,
+                left0: if r > 0 { grid.link0[r - 1] } else { 0 },
+                right0: grid.link0[r],
                 ext,
             };
             ch.rows::<true>(&c, 0..split, cw, sw, &mut e);
@@ -883,9 +889,11 @@ fn derivatives<const W: usize>(ws: &mut Workspace, gait: &Gait, small: usize) {
 /// Each link's peak-strain gradient from its two ends' states.
 fn link_gradients(ws: &mut Workspace, gait: &Gait) {
     let s_n = ws.rows;
-    for &i in &ws.link_cell {
+    let ends = ws.ext.chunks_exact(2 * EXT);
+    let grads = ws.dpeak.chunks_exact_mut(N_PARAMS);
+    for ((&i, ab), g) in ws.link_cell.iter().zip(ends).zip(grads) {
         let ra = i / s_n;
-        let (a, b) = (&ws.ext[2 * i * EXT..], &ws.ext[(2 * i + 1) * EXT..]);
+        let (a, b) = ab.split_at(EXT);
         let fa = factors(gait.theta_max, ws.grid.kr[ra], s_n);
         let fb = factors(gait.theta_max, ws.grid.kr[ra + 1], s_n);
         let d: [f64; 3] = array::from_fn(|c| b[c] - a[c]);
@@ -893,7 +901,7 @@ fn link_gradients(ws: &mut Workspace, gait: &Gait) {
         for p in 0..N_PARAMS {
             let q = 3 + SUM_OF[p];
             let dd = |c: usize| fb[p] * b[q + 4 * c] - fa[p] * a[q + 4 * c];
-            ws.dpeak[i * N_PARAMS + p] = inv * (d[0] * dd(0) + d[1] * dd(1) + d[2] * dd(2));
+            g[p] = inv * (d[0] * dd(0) + d[1] * dd(1) + d[2] * dd(2));
         }
     }
 }
