@@ -70,9 +70,13 @@ pub struct Workspace {
     link_cell: Vec<usize>,
     grid: Grid,
     ang: Angles,
+    /// First pass: the previous radial's positions, per block and row.
     stash: Vec<f64>,
+    /// First pass: per row and lane, the largest squared link length so
+    /// far and the first sample reaching it.
     lane_peak: Vec<f64>,
     lane_at: Vec<f64>,
+    /// Derivative pass: per link, its end on radial r then on r + 1.
     ext: Vec<f64>,
     peak: Vec<f64>,
     /// Peak sample of the link in cell i at `rows + i`; the leading `rows`
@@ -80,8 +84,10 @@ pub struct Workspace {
     /// finds the peak samples of its links on both sides at `r*rows` and
     /// `(r+1)*rows` without special cases.
     peak_at: Vec<usize>,
+    /// Per radial (and per gait input), over the padded samples.
     margin_z: Vec<f64>,
     dmargin: Vec<f64>,
+    /// Per link.
     dpeak: Vec<f64>,
     rec_pos: Vec<[f64; 3]>,
     rec_strain: Vec<f64>,
