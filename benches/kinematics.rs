@@ -22,6 +22,12 @@ fn bench(c: &mut Criterion) {
     c.bench_function("simulate+strain+derivatives cownose 100 samples", |b| {
         b.iter(|| evaluate(black_box(&skel), &mut wsd, black_box(&gait)).expect("evaluate"))
     });
+    // Larger angles: the rows past s = 10, over a third of them, need the
+    // full range reduction of sin_cos.
+    let wide = Gait::from_degrees(2.2, 1.2, 0.0, 2.0, 0.0);
+    c.bench_function("simulate+strain cownose atlantic-gait 100 samples", |b| {
+        b.iter(|| evaluate(black_box(&skel), &mut ws, black_box(&wide)).expect("evaluate"))
+    });
 }
 
 criterion_group!(benches, bench);
