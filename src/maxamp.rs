@@ -1567,7 +1567,10 @@ impl MaxAmpReport {
 /// Ns, phase and the up:down ratio delta/theta_max of a base gait held
 /// fixed, theta_max searched in [0, 10] deg; the answer is the fin-tip
 /// peak-to-peak amplitude (mm) at the largest feasible theta_max, 0 when
-/// the fin is over a limit already at theta_max = 0.
+/// the fin is over a limit already at theta_max = 0. The boundary is found
+/// to 1e-9 deg, so that central differences of the answer (the local IRJP
+/// sensitivity of the largest amplitude) are not swamped by the search's
+/// own tolerance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MaxampOracle {
     /// The gait family searched.
@@ -1595,6 +1598,7 @@ impl MaxampOracle {
             space,
             settings: MaxAmpSettings {
                 steps,
+                theta_tol_deg: 1e-9,
                 ..MaxAmpSettings::default()
             },
         }
