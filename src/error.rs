@@ -193,6 +193,77 @@ pub enum InputError {
     /// A region file is inconsistent (polygons, limits, names).
     #[error("{0}")]
     Region(String),
+    /// A track's chord station is not a fraction of the chord.
+    #[error("column `station`: {value} is not a chord fraction in [0, 1] (0 = leading edge, 1 = trailing edge): give stations as fractions of the chord, not mm")]
+    StationOutOfRange {
+        /// The station found.
+        value: f64,
+    },
+    /// Two samples of one station share a time.
+    #[error(
+        "station {station}: t = {t} s appears twice (first on line {first_line}): delete one row"
+    )]
+    DuplicateSample {
+        /// Chord station.
+        station: f64,
+        /// Time (s).
+        t: f64,
+        /// Line of the first occurrence.
+        first_line: usize,
+    },
+    /// A station's samples go back in time.
+    #[error("station {station}: t = {t} s comes after t = {previous} s (line {previous_line}): rows of one station must be in time order (concatenated trials? split them into separate files)")]
+    TimeOrder {
+        /// Chord station.
+        station: f64,
+        /// Time found (s).
+        t: f64,
+        /// Time of the previous row of this station (s).
+        previous: f64,
+        /// Line of that row.
+        previous_line: usize,
+    },
+    /// A station has no usable sample.
+    #[error("station {station}: no usable sample (every z is empty, NaN or below the likelihood cutoff): drop the station or lower the cutoff")]
+    NoUsableSamples {
+        /// Chord station, or the body part and its station.
+        station: String,
+    },
+    /// A DeepLabCut file's header has the wrong number of rows.
+    #[error("DeepLabCut header has {found} row(s) before the first frame; expected 3 (scorer, bodyparts, coords) or 4 (scorer, individuals, bodyparts, coords)")]
+    DlcHeaderDepth {
+        /// Header rows found.
+        found: usize,
+    },
+    /// A DeepLabCut file's `coords` row is not x, y, likelihood per body part.
+    #[error("DeepLabCut column {column}: coords `{found}`, expected `{expected}` (each body part has x, y, likelihood in that order)")]
+    DlcCoords {
+        /// 1-based column.
+        column: usize,
+        /// The coordinate name found.
+        found: String,
+        /// The coordinate name expected.
+        expected: String,
+    },
+    /// A body part named in the station map is not in the DeepLabCut file.
+    #[error("body part `{bodypart}` (in the station map) is not in the file; it has: {available}")]
+    DlcMissingBodypart {
+        /// The body part.
+        bodypart: String,
+        /// The body parts the file has.
+        available: String,
+    },
+    /// The DeepLabCut individual to use is not determined.
+    #[error("{0}")]
+    DlcIndividual(String),
+    /// DeepLabCut frame indices repeat or go back.
+    #[error("frame {frame} comes after frame {previous}: frame indices must increase")]
+    FrameOrder {
+        /// Frame index found.
+        frame: u64,
+        /// Previous frame index.
+        previous: u64,
+    },
     /// Anything else, stated in words.
     #[error("{0}")]
     Other(String),

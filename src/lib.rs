@@ -11,6 +11,7 @@
 
 pub mod error;
 pub mod fastmath;
+pub mod fit;
 pub mod gait;
 pub mod io;
 pub mod kinematics;
@@ -20,6 +21,7 @@ pub mod regions;
 pub mod report;
 pub mod skeleton;
 pub mod synth;
+pub mod track;
 
 pub use error::{Error, InputError, Result};
 pub use gait::Gait;

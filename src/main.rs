@@ -33,6 +33,12 @@ enum Command {
     /// Skeleton tools: generate synthetic skeletons, describe a skeleton.
     #[command(subcommand)]
     Skeleton(cli::skeleton::SkeletonCmd),
+    /// Fit gait inputs to a tracked fin edge (tidy or DeepLabCut CSV),
+    /// within strain limits when --regions is given.
+    Fit(Box<cli::fit::FitArgs>),
+    /// Track tools: synthetic tracks, reading a track.
+    #[command(subcommand)]
+    Track(cli::track::TrackCmd),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +47,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Run { problem } => cli::run_problem(&problem),
         Command::Skeleton(c) => cli::skeleton::run(c),
+        Command::Fit(a) => cli::fit::run(*a),
+        Command::Track(c) => cli::track::run(c),
     };
     match result {
         Ok(code) => code,

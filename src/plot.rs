@@ -5,6 +5,8 @@
 //! beside it) and compiles it in. A figure implements [`Figure`] once and
 //! [`save`] renders it to both formats, each written atomically.
 
+pub mod fit;
+
 use crate::error::{Error, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -6,11 +6,14 @@
 //! written atomically.
 
 use crate::error::{Error, InputError, Result};
+use crate::fit::{fit_track, Constraint, FitCurves, FitSettings};
 use crate::gait::{Gait, GaitDeg};
 use crate::io::write_atomic;
 use crate::kinematics::{evaluate, EvalOptions, Workspace};
+use crate::regions::{Limits, RegionSet};
 use crate::report::{links_csv, positions_csv, SimulateSummary};
 use crate::skeleton::{read_skeleton, Skeleton, SkeletonOptions};
+use crate::track::{read_track, DlcConfig};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -20,6 +23,48 @@ use std::path::{Path, PathBuf};
 pub enum Problem {
     /// One skeleton under one gait.
     Simulate(SimulateProblem),
+    /// Gait inputs fitted to a tracked fin edge.
+    Fit(FitProblem),
+}
+
+/// `kind = "fit"`: gait inputs fitted to a track, within strain limits when
+/// `regions` is given. Writes `fit.json` (the `fit --json` object) and,
+/// unless `plot = false`, `fit.svg` and `fit.png`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitProblem {
+    /// Free text shown in reports.
+    #[serde(default)]
+    pub title: String,
+    /// Skeleton joint table.
+    pub skeleton: PathBuf,
+    /// Flatness tolerance (mm); default 1% of the chord.
+    #[serde(default)]
+    pub max_rest_z: Option<f64>,
+    /// Track: tidy CSV or DeepLabCut CSV.
+    pub track: PathBuf,
+    /// DeepLabCut sidecar TOML (needed for a DeepLabCut track).
+    #[serde(default)]
+    pub dlc: Option<PathBuf>,
+    /// Region file of failure-strain limits.
+    #[serde(default)]
+    pub regions: Option<PathBuf>,
+    /// Level k of the limits.
+    #[serde(default)]
+    pub level: f64,
+    /// Fit settings (`[fit]`, `[fit.fix]`, `[fit.bounds]`).
+    #[serde(default)]
+    pub fit: FitSettings,
+    /// Output folder.
+    #[serde(default)]
+    pub output_dir: Option<PathBuf>,
+    /// Write the model-against-data figure.
+    #[serde(default = "default_plot")]
+    pub plot: bool,
+}
+
+fn default_plot() -> bool {
+    true
 }
 
 /// `kind = "simulate"`: one skeleton under one gait.
@@ -82,6 +127,23 @@ impl LoadedProblem {
         }
     }
 
+    /// A file named in the problem under key `item`, which must exist.
+    pub fn existing(&self, item: &str, p: &Path) -> Result<PathBuf> {
+        let full = self.resolve(p);
+        if !full.is_file() {
+            return Err(Error::input(
+                &self.path,
+                None,
+                InputError::MissingFile {
+                    item: item.into(),
+                    target: full.display().to_string(),
+                    reason: "no such file".into(),
+                },
+            ));
+        }
+        Ok(full)
+    }
+
     /// Reads a skeleton named in the problem (`item` names the key in errors).
     pub fn skeleton(
         &self,
@@ -131,7 +193,73 @@ pub fn load_problem(path: &Path) -> Result<LoadedProblem> {
 pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
     match &lp.problem {
         Problem::Simulate(p) => run_simulate(lp, p),
+        Problem::Fit(p) => run_fit(lp, p),
     }
+}
+
+fn run_fit(lp: &LoadedProblem, p: &FitProblem) -> Result<Vec<String>> {
+    let (skel, mut lines) = lp.skeleton("skeleton", &p.skeleton, p.max_rest_z)?;
+    let track_path = lp.existing("track", &p.track)?;
+    let dlc = match &p.dlc {
+        Some(d) => Some(DlcConfig::read(&lp.existing("dlc", d)?)?.resolve()?),
+        None => None,
+    };
+    let track = read_track(&track_path, dlc.as_ref())?;
+    lines.extend(track.warnings.iter().map(|w| format!("warning: {w}")));
+    let regions = match &p.regions {
+        Some(r) => {
+            let set = RegionSet::read(&lp.existing("regions", r)?)?;
+            let limits = Limits::new(&skel, &set, p.level)?;
+            Some((set, limits))
+        }
+        None => None,
+    };
+    let constraint = regions
+        .as_ref()
+        .map(|(set, limits)| Constraint { set, limits });
+    let outcome = fit_track(&skel, &track, constraint, &p.fit)?;
+    let dir = lp.output_dir(&p.output_dir);
+    let json = serde_json::to_string_pretty(&outcome.report)
+        .map_err(|e| Error::setting("report", e.to_string()))?;
+    write_atomic(&dir.join("fit.json"), json.as_bytes())?;
+    if p.plot {
+        let curves = FitCurves::new(&skel, &track, &outcome, 200)?;
+        let r = &outcome.report.fit;
+        let title = format!(
+            "{}: theta_max {:.3} deg, Nc {:.3}, Ns {:.3}, delta {:.3} deg, nrmse {:.2}%",
+            if p.title.is_empty() {
+                track_path.display().to_string()
+            } else {
+                p.title.clone()
+            },
+            r.theta_max_deg,
+            r.nc,
+            r.ns,
+            r.delta_deg,
+            100.0 * r.nrmse
+        );
+        crate::plot::save(
+            &crate::plot::fit::FitFigure {
+                curves: &curves,
+                title,
+            },
+            &dir.join("fit"),
+            (1350, 820),
+        )?;
+    }
+    if !p.title.is_empty() {
+        lines.push(p.title.clone());
+    }
+    lines.push(outcome.human());
+    lines.extend(
+        outcome
+            .report
+            .warnings
+            .iter()
+            .map(|w| format!("warning: {w}")),
+    );
+    lines.push(format!("wrote {}", dir.display()));
+    Ok(lines)
 }
 
 fn run_simulate(lp: &LoadedProblem, p: &SimulateProblem) -> Result<Vec<String>> {

@@ -1,7 +1,9 @@
 //! One module per command: its clap arguments and its handler.
 
+pub mod fit;
 pub mod simulate;
 pub mod skeleton;
+pub mod track;
 
 use std::path::Path;
 use std::process::ExitCode;

@@ -1,0 +1,168 @@
+//! `raygait fit`: gait inputs from a tracked fin edge, under strain limits.
+
+use super::simulate::{load, SkeletonInput};
+use super::track::{load_track, DlcArgs};
+use anyhow::Context;
+use clap::Args;
+use raygait::fit::{fit_track, Constraint, FitCurves, FitSettings, FitStatus, Loss};
+use raygait::plot::fit::FitFigure;
+use raygait::regions::{Limits, RegionSet};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub struct FitArgs {
+    #[command(flatten)]
+    input: SkeletonInput,
+    /// Track: tidy CSV (`t,station,z`, z in mm) or DeepLabCut CSV.
+    #[arg(long)]
+    track: PathBuf,
+    #[command(flatten)]
+    dlc: DlcArgs,
+    /// Region file of failure-strain limits: the fit stays within them.
+    #[arg(long)]
+    regions: Option<PathBuf>,
+    /// Level k: each link's limit is mean - k*SD of its region.
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_hyphen_values = true,
+        requires = "regions"
+    )]
+    level: f64,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    json: bool,
+    /// Write the model-against-data figure to FILE.svg and FILE.png.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// The gait period (s); fitted when absent (the track must then span
+    /// at least 1.5 cycles).
+    #[arg(long)]
+    period: Option<f64>,
+    /// Hold unknowns fixed: name=value,... (theta_max and delta in
+    /// degrees, phase in cycles, period in s; names theta_max, nc, ns,
+    /// delta, phase, period).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    fix: Vec<String>,
+    /// Bound unknowns: name=lo:hi,... (units as --fix).
+    #[arg(long = "bound", value_delimiter = ',', allow_hyphen_values = true)]
+    bounds: Vec<String>,
+    /// Loss: linear (least squares), huber or soft-l1 (robust to tracking
+    /// outliers).
+    #[arg(long, value_enum, default_value_t = Loss::Linear)]
+    loss: Loss,
+    /// Robust loss scale (mm); default 1.345 x 1.4826 x MAD of the
+    /// least-squares residuals.
+    #[arg(long)]
+    loss_scale: Option<f64>,
+    /// Weight samples by their tracking likelihood.
+    #[arg(long)]
+    likelihood_weights: bool,
+    /// Screened starts refined by Gauss-Newton.
+    #[arg(long, default_value_t = 3)]
+    starts: usize,
+    /// Iteration limit of each solver run.
+    #[arg(long, default_value_t = 100)]
+    max_iters: u64,
+    /// Print each solver step to stderr.
+    #[arg(long)]
+    progress: bool,
+    /// Exit with code 3 unless the fit converged (and is feasible, with limits).
+    #[arg(long)]
+    strict: bool,
+}
+
+fn settings(a: &FitArgs) -> anyhow::Result<FitSettings> {
+    let mut s = FitSettings {
+        loss: a.loss,
+        loss_scale_mm: a.loss_scale,
+        likelihood_weights: a.likelihood_weights,
+        starts: a.starts,
+        max_iters: a.max_iters,
+        progress: a.progress,
+        ..FitSettings::default()
+    };
+    for item in &a.fix {
+        let (name, v) = item
+            .split_once('=')
+            .with_context(|| format!("--fix `{item}`: write name=value"))?;
+        let v: f64 = v
+            .trim()
+            .parse()
+            .with_context(|| format!("--fix `{item}`: `{v}` is not a number"))?;
+        s.fix.set(name.trim(), v)?;
+    }
+    if let Some(p) = a.period {
+        s.fix.set("period_s", p)?;
+    }
+    for item in &a.bounds {
+        let parsed = item.split_once('=').and_then(|(name, range)| {
+            let (lo, hi) = range.split_once(':')?;
+            Some((
+                name.trim(),
+                lo.trim().parse::<f64>().ok()?,
+                hi.trim().parse::<f64>().ok()?,
+            ))
+        });
+        let (name, lo, hi) =
+            parsed.with_context(|| format!("--bound `{item}`: write name=lo:hi with numbers"))?;
+        s.bounds.set(name, [lo, hi])?;
+    }
+    Ok(s)
+}
+
+/// Runs `fit`.
+pub fn run(a: FitArgs) -> anyhow::Result<ExitCode> {
+    let (skel, _) = load(&a.input)?;
+    let track = load_track(&a.track, &a.dlc)?;
+    let s = settings(&a)?;
+    let regions = match &a.regions {
+        Some(p) => {
+            let set = RegionSet::read(p)?;
+            let limits = Limits::new(&skel, &set, a.level)?;
+            Some((set, limits))
+        }
+        None => None,
+    };
+    let constraint = regions
+        .as_ref()
+        .map(|(set, limits)| Constraint { set, limits });
+    let outcome = fit_track(&skel, &track, constraint, &s)?;
+    let r = &outcome.report;
+    if let Some(base) = &a.plot {
+        let curves = FitCurves::new(&skel, &track, &outcome, 200)?;
+        let title = format!(
+            "{}: theta_max {:.3} deg, Nc {:.3}, Ns {:.3}, delta {:.3} deg, nrmse {:.2}%",
+            a.track.display(),
+            r.fit.theta_max_deg,
+            r.fit.nc,
+            r.fit.ns,
+            r.fit.delta_deg,
+            100.0 * r.fit.nrmse
+        );
+        let [svg, png] = raygait::plot::save(
+            &FitFigure {
+                curves: &curves,
+                title,
+            },
+            base,
+            (1350, 820),
+        )?;
+        eprintln!("wrote {} and {}", svg.display(), png.display());
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(r)?);
+    } else {
+        println!("{}", outcome.human());
+    }
+    for w in &r.warnings {
+        eprintln!("warning: {w}");
+    }
+    let ok = r.fit.status == FitStatus::Converged && r.fit.feasible != Some(false);
+    Ok(if a.strict && !ok {
+        ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
