@@ -39,6 +39,7 @@ mod model;
 mod screen;
 mod sqp;
 
+pub use model::{gait_of, margin_skeleton, TrackModel};
 pub use sqp::{FitState, Progress};
 
 use crate::error::{Error, Result};
@@ -49,12 +50,12 @@ use crate::skeleton::Skeleton;
 use crate::track::Track;
 use argmin::core::observers::ObserverMode;
 use argmin::core::{Executor, State, TerminationReason};
-use model::{gait_of, strain_gait, StrainModel, TrackModel};
+use model::{strain_gait, StrainModel};
 use serde::{Deserialize, Serialize};
 use sqp::{RunSpec, Sqp};
 
 /// Number of unknowns: theta_max, Nc, Ns, delta, phase, period.
-pub(crate) const NX: usize = 6;
+pub const NX: usize = 6;
 
 /// Names of the unknowns in files, on the command line and in reports
 /// (angles in degrees), in order.
@@ -566,7 +567,7 @@ fn statistics(model: &TrackModel, spec: &RunSpec, x: &[f64; NX], r: &[f64], jac:
                     (bi, bv)
                 }
             });
-            drop.extend((0..p).filter(|&a| v[(a, k)].abs() > 0.3 || a == big));
+            drop.extend((0..p).filter(|&a| v[(a, k)].abs() > 0.05 || a == big));
         }
         drop.sort_unstable();
         drop.dedup();
@@ -623,7 +624,6 @@ fn solution(
     status: FitStatus,
     iterations: u64,
     warnings: &mut Vec<String>,
-    label: &str,
 ) -> Result<FitSolution> {
     let n = model.len();
     let mut r = vec![0.0; n];
@@ -642,7 +642,7 @@ fn solution(
     let stats = statistics(model, spec, x, &r, &jac);
     for &j in &stats.unidentified {
         warnings.push(format!(
-            "{label}{} is not identified by this track (the Jacobian is rank-deficient: the data fix only a combination of it with other unknowns); its ci95 is null and the others' are conditional on it. Fix it (--fix {}=VALUE) if you know it",
+            "{} is not identified by this track (the Jacobian is rank-deficient: the data fix only a combination of it with other unknowns); its ci95 is null and the others' are conditional on it. Fix it (--fix {}=VALUE) if you know it",
             UNKNOWN_NAMES[j], SHORT_NAMES[j]
         ));
     }
@@ -651,19 +651,19 @@ fn solution(
         let unit = to_file(j, spec.scale[j]);
         if let Some(s) = stats.sensitivity[j].filter(|&s| s < 0.02) {
             warnings.push(format!(
-                "{label}{name} is poorly identified: moving it by {unit:.3} changes the best-fit displacement by only {:.2}% of the data's RMS variation (after the other unknowns adjust); the skeleton barely responds to it here",
+                "{name} is poorly identified: moving it by {unit:.3} changes the best-fit displacement by only {:.2}% of the data's RMS variation (after the other unknowns adjust); the skeleton barely responds to it here",
                 100.0 * s
             ));
         } else if let Some(w) = stats.width[j].filter(|&w| w > 1.0) {
             warnings.push(format!(
-                "{label}{name} is poorly identified: its 95% interval is +/-{:.3}, wider than {unit:.3}",
+                "{name} is poorly identified: its 95% interval is +/-{:.3}, wider than {unit:.3}",
                 w * unit
             ));
         }
         for (bound, side) in [(spec.lower[j], "lower"), (spec.upper[j], "upper")] {
             if bound.is_finite() && (x[j] - bound).abs() <= 1e-9 * spec.scale[j].max(bound.abs()) {
                 warnings.push(format!(
-                    "{label}{name} = {} sits at its {side} bound: widen the bound if that is not meant",
+                    "{name} = {:.6} sits at its {side} bound: widen the bound if that is not meant",
                     to_file(j, x[j])
                 ));
             }
@@ -943,7 +943,6 @@ pub fn fit_track(
         unc.status,
         unc.iterations,
         &mut unc_warnings,
-        "",
     )?;
     let (chosen_x, chosen_status, chosen_iters, unconstrained) = match constraint {
         None => {
@@ -1016,7 +1015,7 @@ pub fn fit_track(
             (wrap(x), status, iters, Some(unc_sol.clone()))
         }
     };
-    let mut fit = if unconstrained.is_some() && chosen_x == unc_x {
+    let mut fit = if chosen_x == unc_x {
         unc_sol.clone()
     } else {
         solution(
@@ -1027,7 +1026,6 @@ pub fn fit_track(
             chosen_status,
             chosen_iters,
             &mut warnings,
-            "",
         )?
     };
     fit.status = chosen_status;

@@ -18,7 +18,7 @@ use nalgebra::Point3;
 use std::path::Path;
 
 /// The gait of unknowns `x`.
-pub(crate) fn gait_of(x: &[f64; NX]) -> Gait {
+pub fn gait_of(x: &[f64; NX]) -> Gait {
     Gait {
         theta_max: x[0],
         nc: x[1],
@@ -46,8 +46,9 @@ pub(crate) fn strain_gait(x: &[f64; NX]) -> Gait {
 /// interpolate between are kept whole, as is the longest radial (it fixes
 /// S), and every other radial keeps only its first segment (it still
 /// fixes the numbering r and R). Their margin z is then bit-identical to
-/// the full skeleton's; a test checks it.
-pub(crate) fn margin_skeleton(skel: &Skeleton, stations: &[f64]) -> Result<Skeleton> {
+/// the full skeleton's; a test checks it. `stations` are chord fractions
+/// in [0, 1], as for `Stations::new`.
+pub fn margin_skeleton(skel: &Skeleton, stations: &[f64]) -> Result<Skeleton> {
     let r_n = skel.radials();
     let mut margin: Vec<(f64, usize)> = (1..=r_n)
         .map(|r| (skel.rest_joint(r, skel.segments(r)).y, r))
@@ -79,9 +80,10 @@ pub(crate) fn margin_skeleton(skel: &Skeleton, stations: &[f64]) -> Result<Skele
     Skeleton::from_chains(&chains, Path::new("<margin skeleton>"))
 }
 
-/// The track side of the fit: data, weights, and a workspace at the
-/// track's sample phases.
-pub(crate) struct TrackModel {
+/// The residual function of the fit: data, weights, and a workspace at
+/// the track's sample phases. Unknowns `x` are (theta_max [rad], Nc, Ns,
+/// delta [rad], phase [cycles], T [s]).
+pub struct TrackModel {
     pub(crate) margin: Skeleton,
     pub(crate) stations: Stations,
     pub(crate) chord: f64,
@@ -96,7 +98,9 @@ pub(crate) struct TrackModel {
 }
 
 impl TrackModel {
-    pub(crate) fn new(skel: &Skeleton, track: &Track, likelihood_weights: bool) -> Result<Self> {
+    /// The residuals of `track` on `skel`; sample weights are the
+    /// likelihoods when `likelihood_weights`, else 1.
+    pub fn new(skel: &Skeleton, track: &Track, likelihood_weights: bool) -> Result<Self> {
         let margin = margin_skeleton(skel, &track.stations)?;
         let stations = Stations::new(skel, &track.stations)?;
         let chord = skel.chord();
@@ -123,19 +127,20 @@ impl TrackModel {
         })
     }
 
-    /// Number of samples.
-    pub(crate) fn len(&self) -> usize {
+    /// Number of samples (residuals).
+    pub fn len(&self) -> usize {
         self.data.len()
     }
 
-    /// Residuals `r` (n) and, when asked, the Jacobian `jac` (n x NX,
-    /// row-major) at `x`. Rebuilds the workspace when T changed.
-    pub(crate) fn eval(
-        &mut self,
-        x: &[f64; NX],
-        r: &mut [f64],
-        jac: Option<&mut [f64]>,
-    ) -> Result<()> {
+    /// Whether there are no samples (never, for a validated track).
+    pub fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    /// Residuals `r` (length [`TrackModel::len`], units of the chord) and,
+    /// when asked, the Jacobian `jac` (len x 6, row-major) at `x`, T > 0.
+    /// Rebuilds the workspace when T changed.
+    pub fn eval(&mut self, x: &[f64; NX], r: &mut [f64], jac: Option<&mut [f64]>) -> Result<()> {
         let period = x[5];
         if self.ws.as_ref().is_none_or(|(p, _)| *p != period) {
             let phases: Vec<f64> = self.times.iter().map(|t| t / period).collect();
@@ -218,7 +223,7 @@ impl<'a> StrainModel<'a> {
     /// phase 0, see [`strain_gait`]) and those two gradient entries are
     /// zero: a sampled peak that moved with the phase would let the solver
     /// dodge a peak between samples.
-    pub(crate) fn eval(&mut self, x: &[f64; NX], eps: &mut [f64], grad: &mut [f64]) -> Result<()> {
+    pub fn eval(&mut self, x: &[f64; NX], eps: &mut [f64], grad: &mut [f64]) -> Result<()> {
         evaluate(self.skel, &mut self.ws, &strain_gait(x))?;
         for l in 0..self.links() {
             eps[l] = self.ws.peak_strain(l);

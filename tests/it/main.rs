@@ -4,3 +4,5 @@ mod common;
 mod core_cli;
 mod core_input;
 mod core_model;
+mod fit;
+mod track;
