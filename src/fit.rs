@@ -16,7 +16,8 @@
 //! Robust losses enter Gauss-Newton as IRLS weights w_i rho'(r_i^2 / c^2);
 //! for these concave rho the weighted quadratic majorizes the loss, so the
 //! trust-region test on F stays valid. Without a given scale, c = 1.345
-//! sigma with sigma = 1.4826 MAD of the least-squares fit's residuals.
+//! sigma with sigma = 1.4826 times the median absolute residual of the
+//! least-squares fit; the robust runs start from the least-squares ends.
 //!
 //! Method: starting points from a screen (`screen`), then a trust-region
 //! Gauss-Newton SQP with one clarabel QP a step (`sqp`), run in argmin's
@@ -716,12 +717,211 @@ pub const MIN_CYCLES: f64 = 1.5;
 /// fraction: 0.1 percentage point).
 pub const BINDING_TOL: f64 = 1e-3;
 
-/// Robust scale c (units of r): 1.345 * 1.4826 * MAD of the residuals.
+/// Robust scale c (units of r): 1.345 * sigma, sigma = 1.4826 * the
+/// median absolute residual (the residuals of a fit centre on zero).
 fn robust_scale(r: &[f64]) -> f64 {
     let mut a: Vec<f64> = r.iter().map(|v| v.abs()).collect();
     a.sort_by(f64::total_cmp);
     let mad = if a.is_empty() { 0.0 } else { a[a.len() / 2] };
     (1.345 * 1.4826 * mad).max(1e-12)
+}
+
+/// The unknowns as set up for one fit: start template, which are free, and
+/// their bounds (internal units).
+struct Setup {
+    x: [f64; NX],
+    free: [bool; NX],
+    lower: [f64; NX],
+    upper: [f64; NX],
+}
+
+impl Setup {
+    /// Fixed values, the period (given or from the periodogram) and bounds.
+    fn new(track: &Track, settings: &FitSettings) -> Result<Setup> {
+        let mut x = [0.0; NX];
+        let mut free = [true; NX];
+        let mut lower = [0.0; NX];
+        let mut upper = [0.0; NX];
+        for j in 0..NX {
+            if let (Some(_), Some(_)) = (settings.fix.get(j), settings.bounds.get(j)) {
+                return Err(Error::setting(
+                    UNKNOWN_NAMES[j],
+                    "is both fixed and bounded: give one",
+                ));
+            }
+            if let Some(v) = settings.fix.get(j) {
+                if !v.is_finite() || (j == 5 && v <= 0.0) {
+                    return Err(Error::setting(
+                        UNKNOWN_NAMES[j],
+                        format!("fixed value {v} is not valid"),
+                    ));
+                }
+                x[j] = to_internal(j, v);
+                free[j] = false;
+                lower[j] = x[j];
+                upper[j] = x[j];
+            }
+        }
+        if free[5] {
+            let (t0, cycles) = screen::estimate_period(track).ok_or_else(|| {
+                Error::setting(
+                    "period",
+                    "the track is too short to estimate the period: give it (--period S)",
+                )
+            })?;
+            if cycles < MIN_CYCLES {
+                return Err(Error::setting(
+                    "period",
+                    format!(
+                        "the track spans about {cycles:.2} cycles at the estimated period {t0:.4} s; fitting the period needs at least {MIN_CYCLES}: give it (--period S)"
+                    ),
+                ));
+            }
+            x[5] = t0;
+        }
+        for j in (0..NX).filter(|&j| free[j]) {
+            let [lo, hi] = match settings.bounds.get(j) {
+                Some([lo, hi]) => [to_internal(j, lo), to_internal(j, hi)],
+                None if j == 5 => [0.5 * x[5], 2.0 * x[5]],
+                None => [
+                    to_internal(j, DEFAULT_BOUNDS[j][0]),
+                    to_internal(j, DEFAULT_BOUNDS[j][1]),
+                ],
+            };
+            if lo.is_nan() || hi.is_nan() || lo >= hi || (j == 5 && lo <= 0.0) {
+                return Err(Error::setting(
+                    UNKNOWN_NAMES[j],
+                    format!(
+                        "bounds [{}, {}] must satisfy lo < hi (period > 0)",
+                        to_file(j, lo),
+                        to_file(j, hi)
+                    ),
+                ));
+            }
+            let right = std::f64::consts::FRAC_PI_2;
+            if (j == 0 || j == 3) && (lo < -right || hi > right) {
+                return Err(Error::setting(
+                    UNKNOWN_NAMES[j],
+                    "bounds beyond +/-90 degrees are outside the model",
+                ));
+            }
+            lower[j] = lo;
+            upper[j] = hi;
+        }
+        Ok(Setup {
+            x,
+            free,
+            lower,
+            upper,
+        })
+    }
+
+    fn free(&self) -> Vec<usize> {
+        (0..NX).filter(|&j| self.free[j]).collect()
+    }
+
+    /// `x` with the phase wrapped into [0, 1) when it is free and unbounded.
+    fn wrap(&self, mut x: [f64; NX]) -> [f64; NX] {
+        if self.free[4] && self.lower[4] == f64::NEG_INFINITY && self.upper[4] == f64::INFINITY {
+            x[4] = x[4].rem_euclid(1.0);
+        }
+        x
+    }
+}
+
+/// Runs the solver from each of `starts` (the start itself when nothing is
+/// free).
+fn runs(
+    model: &mut TrackModel,
+    mut strain: Option<&mut StrainModel<'_>>,
+    spec: &RunSpec,
+    starts: &[[f64; NX]],
+    settings: &FitSettings,
+    stage: &str,
+) -> Result<Vec<RunEnd>> {
+    let mut ends = Vec::with_capacity(starts.len());
+    for (i, x0) in starts.iter().enumerate() {
+        ends.push(if spec.free.is_empty() {
+            fixed_end(model, spec, x0)?
+        } else {
+            let label = settings
+                .progress
+                .then(|| format!("{stage} start {}", i + 1));
+            run(
+                model,
+                strain.as_deref_mut(),
+                spec,
+                *x0,
+                settings.max_iters,
+                label,
+            )?
+        });
+    }
+    Ok(ends)
+}
+
+/// The best gait within the limits from constrained runs started at each
+/// unconstrained end: (unknowns, status, iterations). Without any, the
+/// least violating end, with status `Infeasible`.
+fn constrained(
+    model: &mut TrackModel,
+    strain: &mut StrainModel<'_>,
+    spec: &RunSpec,
+    ends: &[RunEnd],
+    settings: &FitSettings,
+) -> Result<([f64; NX], FitStatus, u64)> {
+    let runs = runs(
+        model,
+        Some(strain),
+        spec,
+        &distinct(ends, spec),
+        settings,
+        "constrained",
+    )?;
+    let mut best: Option<RunEnd> = None;
+    let mut least_bad: Option<(f64, RunEnd)> = None;
+    let mut eps = vec![0.0; strain.links()];
+    let mut grad = vec![0.0; strain.links() * NX];
+    for end in runs {
+        match end.best_feasible {
+            // The run's own point may sit just outside the backed-off
+            // limits (its status then says infeasible) while an iterate
+            // within the exact limits has a lower cost: that iterate is the
+            // answer of a run that converged.
+            Some((x, cost)) => {
+                if best.is_none_or(|b| cost < b.cost) {
+                    let status = if end.status == FitStatus::Infeasible {
+                        FitStatus::Converged
+                    } else {
+                        end.status
+                    };
+                    best = Some(RunEnd {
+                        x,
+                        cost,
+                        status,
+                        iterations: end.iterations,
+                        best_feasible: end.best_feasible,
+                    });
+                }
+            }
+            None => {
+                strain.eval(&end.x, &mut eps, &mut grad)?;
+                let worst = eps
+                    .iter()
+                    .zip(&strain.limits.link)
+                    .map(|(e, l)| e / l)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                if least_bad.is_none_or(|(w, _)| worst < w) {
+                    least_bad = Some((worst, end));
+                }
+            }
+        }
+    }
+    match (best, least_bad) {
+        (Some(b), _) => Ok((b.x, b.status, b.iterations)),
+        (None, Some((_, e))) => Ok((e.x, FitStatus::Infeasible, e.iterations)),
+        (None, None) => Err(Error::setting("fit", "no constrained run")),
+    }
 }
 
 /// Fits gait inputs to `track` on `skel`, within `constraint` when given.
@@ -764,134 +964,42 @@ pub fn fit_track(
             return Err(Error::setting("limits", "were built for another skeleton"));
         }
     }
-    let mut warnings: Vec<String> = track.warnings.clone();
+    let setup = Setup::new(track, settings)?;
     let mut model = TrackModel::new(skel, track, settings.likelihood_weights)?;
-    let mut x = [0.0; NX];
-    let mut free = [true; NX];
-    let mut lower = [0.0; NX];
-    let mut upper = [0.0; NX];
-    for j in 0..NX {
-        if let (Some(_), Some(_)) = (settings.fix.get(j), settings.bounds.get(j)) {
-            return Err(Error::setting(
-                UNKNOWN_NAMES[j],
-                "is both fixed and bounded: give one",
-            ));
-        }
-        if let Some(v) = settings.fix.get(j) {
-            if !v.is_finite() || (j == 5 && v <= 0.0) {
-                return Err(Error::setting(
-                    UNKNOWN_NAMES[j],
-                    format!("fixed value {v} is not valid"),
-                ));
-            }
-            x[j] = to_internal(j, v);
-            free[j] = false;
-            lower[j] = x[j];
-            upper[j] = x[j];
-        }
-    }
-    if free[5] {
-        let (t0, cycles) = screen::estimate_period(track).ok_or_else(|| {
-            Error::setting(
-                "period",
-                "the track is too short to estimate the period: give it (--period S)",
-            )
-        })?;
-        if cycles < MIN_CYCLES {
-            return Err(Error::setting(
-                "period",
-                format!(
-                    "the track spans about {cycles:.2} cycles at the estimated period {t0:.4} s; fitting the period needs at least {MIN_CYCLES}: give it (--period S)"
-                ),
-            ));
-        }
-        x[5] = t0;
-    }
-    for j in 0..NX {
-        if !free[j] {
-            continue;
-        }
-        let [lo, hi] = match settings.bounds.get(j) {
-            Some([lo, hi]) => [to_internal(j, lo), to_internal(j, hi)],
-            None if j == 5 => [0.5 * x[5], 2.0 * x[5]],
-            None => [
-                to_internal(j, DEFAULT_BOUNDS[j][0]),
-                to_internal(j, DEFAULT_BOUNDS[j][1]),
-            ],
-        };
-        if lo.is_nan() || hi.is_nan() || lo >= hi || (j == 5 && lo <= 0.0) {
-            return Err(Error::setting(
-                UNKNOWN_NAMES[j],
-                format!(
-                    "bounds [{}, {}] must satisfy lo < hi (period > 0)",
-                    to_file(j, lo),
-                    to_file(j, hi)
-                ),
-            ));
-        }
-        let right = std::f64::consts::FRAC_PI_2;
-        if (j == 0 || j == 3) && (lo < -right || hi > right) {
-            return Err(Error::setting(
-                UNKNOWN_NAMES[j],
-                "bounds beyond +/-90 degrees are outside the model",
-            ));
-        }
-        lower[j] = lo;
-        upper[j] = hi;
-    }
-    let free_idx: Vec<usize> = (0..NX).filter(|&j| free[j]).collect();
-    if model.len() <= free_idx.len() {
+    let free = setup.free();
+    if model.len() <= free.len() {
         return Err(Error::setting(
             "track",
             format!(
                 "{} usable samples cannot determine {} unknowns: track more samples or fix unknowns",
                 model.len(),
-                free_idx.len()
+                free.len()
             ),
         ));
     }
     let mut scale = SCALE;
-    scale[5] *= x[5];
+    scale[5] *= setup.x[5];
     let mut spec = RunSpec {
-        free: free_idx.clone(),
-        lower,
-        upper,
+        free,
+        lower: setup.lower,
+        upper: setup.upper,
         scale,
         loss: Loss::Linear,
         c: 1.0,
         radius: 1.0,
     };
     let screen_spec = screen::ScreenSpec {
-        x,
-        free,
-        lower,
-        upper,
+        x: setup.x,
+        free: setup.free,
+        lower: setup.lower,
+        upper: setup.upper,
     };
     let starts = screen::starts(&model, &screen_spec, settings.starts)?;
-    let label = |stage: &str, i: usize| {
-        settings
-            .progress
-            .then(|| format!("{stage} start {}", i + 1))
-    };
-    let mut ends = Vec::with_capacity(starts.len());
-    for (i, x0) in starts.iter().enumerate() {
-        ends.push(if free_idx.is_empty() {
-            fixed_end(&mut model, &spec, x0)?
-        } else {
-            run(
-                &mut model,
-                None,
-                &spec,
-                *x0,
-                settings.max_iters,
-                label("least-squares", i),
-            )?
-        });
-    }
+    let mut ends = runs(&mut model, None, &spec, &starts, settings, "least-squares")?;
     let mut loss_scale_mm = None;
     if settings.loss != Loss::Linear {
-        let best = best_of(&ends);
-        let c = match settings.loss_scale_mm {
+        let best = best_of(&ends)?;
+        spec.c = match settings.loss_scale_mm {
             Some(mm) => mm / model.chord,
             None => {
                 let mut r = vec![0.0; model.len()];
@@ -899,41 +1007,27 @@ pub fn fit_track(
                 robust_scale(&r)
             }
         };
-        loss_scale_mm = Some(c * model.chord);
         spec.loss = settings.loss;
-        spec.c = c;
-        let mut robust = Vec::with_capacity(ends.len());
-        for (i, e) in ends.iter().enumerate() {
-            robust.push(if free_idx.is_empty() {
-                fixed_end(&mut model, &spec, &e.x)?
-            } else {
-                run(
-                    &mut model,
-                    None,
-                    &spec,
-                    e.x,
-                    settings.max_iters,
-                    label("robust", i),
-                )?
-            });
-        }
-        ends = robust;
+        loss_scale_mm = Some(spec.c * model.chord);
+        ends = runs(
+            &mut model,
+            None,
+            &spec,
+            &distinct(&ends, &spec),
+            settings,
+            "robust",
+        )?;
     }
     ends.sort_by(|a, b| a.cost.total_cmp(&b.cost));
-    let wrap = |mut x: [f64; NX]| {
-        if free[4] && lower[4] == f64::NEG_INFINITY && upper[4] == f64::INFINITY {
-            x[4] = x[4].rem_euclid(1.0);
-        }
-        x
-    };
-    let unc = ends[0];
+    let unc = best_of(&ends)?;
     let ctx = Context {
         skel,
         track,
         constraint,
         strain_samples: settings.strain_samples,
     };
-    let unc_x = wrap(unc.x);
+    let unc_x = setup.wrap(unc.x);
+    let mut warnings: Vec<String> = track.warnings.clone();
     let mut unc_warnings = Vec::new();
     let unc_sol = solution(
         &ctx,
@@ -944,75 +1038,21 @@ pub fn fit_track(
         unc.iterations,
         &mut unc_warnings,
     )?;
-    let (chosen_x, chosen_status, chosen_iters, unconstrained) = match constraint {
-        None => {
-            warnings.extend(unc_warnings);
-            (unc_x, unc.status, unc.iterations, None)
-        }
-        Some(_) if unc_sol.feasible == Some(true) => {
-            warnings.extend(unc_warnings);
-            (unc_x, unc.status, unc.iterations, Some(unc_sol.clone()))
-        }
-        Some(c) => {
+    let (chosen_x, status, iterations) = match constraint {
+        Some(c) if unc_sol.feasible == Some(false) => {
             let mut strain = StrainModel::new(skel, c.limits, settings.strain_samples)?;
-            let mut best: Option<RunEnd> = None;
-            let mut least_bad: Option<(f64, RunEnd)> = None;
-            for (i, e) in ends.iter().enumerate() {
-                let end = if free_idx.is_empty() {
-                    fixed_end(&mut model, &spec, &e.x)?
-                } else {
-                    run(
-                        &mut model,
-                        Some(&mut strain),
-                        &spec,
-                        e.x,
-                        settings.max_iters,
-                        label("constrained", i),
-                    )?
-                };
-                // The run's own point may sit just outside the backed-off
-                // limits (its status then says infeasible) while an iterate
-                // within the exact limits has a lower cost: that iterate is
-                // the answer of a run that converged.
-                let status = if end.status == FitStatus::Infeasible {
-                    FitStatus::Converged
-                } else {
-                    end.status
-                };
-                let candidate = end.best_feasible.map(|(bx, bf)| RunEnd {
-                    x: bx,
-                    cost: bf,
-                    status,
-                    iterations: end.iterations,
-                    best_feasible: end.best_feasible,
-                });
-                match candidate {
-                    Some(cand) if best.is_none_or(|b| cand.cost < b.cost) => best = Some(cand),
-                    Some(_) => {}
-                    None => {
-                        let mut eps = vec![0.0; strain.links()];
-                        let mut g = vec![0.0; strain.links() * NX];
-                        strain.eval(&end.x, &mut eps, &mut g)?;
-                        let v = eps
-                            .iter()
-                            .zip(&c.limits.link)
-                            .map(|(e, l)| e / l)
-                            .fold(f64::NEG_INFINITY, f64::max);
-                        if least_bad.is_none_or(|(lv, _)| v < lv) {
-                            least_bad = Some((v, end));
-                        }
-                    }
-                }
-            }
-            let (x, status, iters) = match (best, least_bad) {
-                (Some(b), _) => (b.x, b.status, b.iterations),
-                (None, Some((_, e))) => (e.x, FitStatus::Infeasible, e.iterations),
-                (None, None) => (unc.x, FitStatus::Infeasible, unc.iterations),
-            };
-            for w in unc_warnings {
-                warnings.push(format!("unconstrained fit: {w}"));
-            }
-            (wrap(x), status, iters, Some(unc_sol.clone()))
+            let (x, status, iterations) =
+                constrained(&mut model, &mut strain, &spec, &ends, settings)?;
+            warnings.extend(
+                unc_warnings
+                    .iter()
+                    .map(|w| format!("unconstrained fit: {w}")),
+            );
+            (setup.wrap(x), status, iterations)
+        }
+        _ => {
+            warnings.append(&mut unc_warnings);
+            (unc_x, unc.status, unc.iterations)
         }
     };
     let mut fit = if chosen_x == unc_x {
@@ -1023,20 +1063,15 @@ pub fn fit_track(
             &mut model,
             &spec,
             &chosen_x,
-            chosen_status,
-            chosen_iters,
+            status,
+            iterations,
             &mut warnings,
         )?
     };
-    fit.status = chosen_status;
-    if fit.feasible == Some(false) && fit.status != FitStatus::Infeasible {
+    if fit.feasible == Some(false) {
         fit.status = FitStatus::Infeasible;
     }
-    let fixed: Vec<String> = (0..NX)
-        .filter(|&j| !free[j])
-        .map(|j| UNKNOWN_NAMES[j].to_string())
-        .collect();
-    let cycles = track.span() / chosen_x[5];
+    let unconstrained = constraint.map(|_| unc_sol);
     let report = FitReport {
         fit,
         unconstrained,
@@ -1044,7 +1079,10 @@ pub fn fit_track(
         loss: settings.loss,
         loss_scale_mm,
         likelihood_weights: settings.likelihood_weights,
-        fixed,
+        fixed: (0..NX)
+            .filter(|&j| !setup.free[j])
+            .map(|j| UNKNOWN_NAMES[j].to_string())
+            .collect(),
         warnings,
         track: TrackSummary {
             file: track.source.display().to_string(),
@@ -1053,7 +1091,7 @@ pub fn fit_track(
             samples: track.samples.len(),
             masked: track.masked_total(),
             duration_s: track.duration(),
-            cycles,
+            cycles: track.span() / chosen_x[5],
             peak_to_peak_mm: track.peak_to_peak(),
         },
         starts: starts.len(),
@@ -1061,10 +1099,7 @@ pub fn fit_track(
     Ok(FitOutcome {
         gait: gait_of(&chosen_x),
         period_s: chosen_x[5],
-        unconstrained: report
-            .unconstrained
-            .as_ref()
-            .map(|_| (gait_of(&unc_x), unc_x[5])),
+        unconstrained: constraint.map(|_| (gait_of(&unc_x), unc_x[5])),
         report,
     })
 }
@@ -1082,14 +1117,35 @@ fn fixed_end(model: &mut TrackModel, spec: &RunSpec, x: &[f64; NX]) -> Result<Ru
     })
 }
 
-fn best_of(ends: &[RunEnd]) -> RunEnd {
-    let mut best = ends[0];
-    for e in &ends[1..] {
-        if e.cost < best.cost {
-            best = *e;
+/// The ends' unknowns, best first, without repeats: starts that reached
+/// the same minimum (within 1e-4 natural units, phase modulo 1) would only
+/// repeat the next stage's work.
+fn distinct(ends: &[RunEnd], spec: &RunSpec) -> Vec<[f64; NX]> {
+    let mut sorted: Vec<RunEnd> = ends.to_vec();
+    sorted.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+    let mut out: Vec<[f64; NX]> = Vec::new();
+    for e in sorted {
+        let same = |x: &[f64; NX]| {
+            (0..NX).all(|j| {
+                let mut d = (x[j] - e.x[j]).abs();
+                if j == 4 {
+                    d = d.rem_euclid(1.0).min(1.0 - d.rem_euclid(1.0));
+                }
+                d <= 1e-4 * spec.scale[j]
+            })
+        };
+        if !out.iter().any(same) {
+            out.push(e.x);
         }
     }
-    best
+    out
+}
+
+fn best_of(ends: &[RunEnd]) -> Result<RunEnd> {
+    ends.iter()
+        .copied()
+        .min_by(|a, b| a.cost.total_cmp(&b.cost))
+        .ok_or_else(|| Error::setting("fit", "the screen found no starting point"))
 }
 
 /// Model against data over one gait cycle at each station (the paper's

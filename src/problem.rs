@@ -24,7 +24,7 @@ pub enum Problem {
     /// One skeleton under one gait.
     Simulate(SimulateProblem),
     /// Gait inputs fitted to a tracked fin edge.
-    Fit(FitProblem),
+    Fit(Box<FitProblem>),
 }
 
 /// `kind = "fit"`: gait inputs fitted to a track, within strain limits when

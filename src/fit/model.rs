@@ -156,9 +156,9 @@ impl TrackModel {
             .ok_or_else(|| Error::setting("workspace", "no workspace for the track"))?;
         evaluate(&self.margin, ws, &gait_of(x))?;
         let inv_c = 1.0 / self.chord;
-        for i in 0..self.data.len() {
+        for (i, ri) in r.iter_mut().enumerate().take(self.data.len()) {
             let (k, s) = (self.frame[i], self.station[i]);
-            r[i] = self.stations.z(ws, k, s) * inv_c - self.data[i];
+            *ri = self.stations.z(ws, k, s) * inv_c - self.data[i];
         }
         if let Some(jac) = jac {
             let t_over = -1.0 / (period * period);

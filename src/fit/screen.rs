@@ -22,11 +22,11 @@ use crate::track::Track;
 use std::f64::consts::TAU;
 
 /// Model samples per cycle in the screen.
-const GRID: usize = 32;
+const GRID: usize = 16;
 /// Phase offsets tried per grid point (a divisor of GRID).
-const SHIFTS: usize = 16;
+const SHIFTS: usize = 8;
 /// Grid points over Nc and over Ns.
-const NC_POINTS: usize = 6;
+const NC_POINTS: usize = 5;
 const NS_POINTS: usize = 3;
 
 /// Periodogram power at `count` frequencies f0 + k*df, by rotating phasors.
@@ -60,7 +60,7 @@ fn periodogram(track: &Track, centred: &[f64], f0: f64, df: f64, count: usize) -
 /// at that period; `None` when the track is too short to tell.
 pub(crate) fn estimate_period(track: &Track) -> Option<(f64, f64)> {
     let duration = track.duration();
-    if !(duration > 0.0) || track.times.len() < 4 {
+    if duration <= 0.0 || track.times.len() < 4 {
         return None;
     }
     let mut sum = vec![0.0; track.stations.len()];
@@ -82,18 +82,15 @@ pub(crate) fn estimate_period(track: &Track) -> Option<(f64, f64)> {
     let fine = periodogram(track, &centred, fine0 / duration, fdc / duration, fcount);
     let j = (0..fcount).max_by(|&a, &b| fine[a].total_cmp(&fine[b]))?;
     let c = fine0 + j as f64 * fdc;
-    if !(c > 0.0) {
+    if c <= 0.0 {
         return None;
     }
     let period = duration / c;
     Some((period, track.span() / period))
 }
 
-/// Centres of `n` equal cells over [lo, hi], or the fixed value.
-fn grid(lo: f64, hi: f64, n: usize, fixed: bool) -> Vec<f64> {
-    if fixed || n == 1 {
-        return vec![0.5 * (lo + hi)];
-    }
+/// Centres of `n` equal cells over [lo, hi].
+fn grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..n)
         .map(|i| lo + (i as f64 + 0.5) * (hi - lo) / n as f64)
         .collect()
@@ -117,7 +114,14 @@ pub(crate) fn starts(model: &TrackModel, spec: &ScreenSpec, k: usize) -> Result<
     let mut ws = Workspace::uniform(&model.margin, GRID, opts)?;
     let m = model.stations.fractions().len();
     let period = spec.x[5];
-    let fixed_phase = if spec.free[4] { 0.0 } else { spec.x[4] };
+    // A phase bounded to less than a cycle is screened at the middle of its
+    // window, like a fixed one; otherwise every shift of the grid is tried.
+    let scan_phase = spec.free[4] && spec.upper[4] - spec.lower[4] >= 1.0;
+    let fixed_phase = match (scan_phase, spec.free[4]) {
+        (true, _) => 0.0,
+        (false, true) => 0.5 * (spec.lower[4] + spec.upper[4]),
+        (false, false) => spec.x[4],
+    };
     // Each sample's position on the model grid, phase offset included.
     let pos: Vec<(usize, f64)> = (0..model.len())
         .map(|i| {
@@ -172,11 +176,17 @@ pub(crate) fn starts(model: &TrackModel, spec: &ScreenSpec, k: usize) -> Result<
         spec.x[0]
     };
     let delta0 = mid(3);
-    let ncs = grid(spec.lower[1], spec.upper[1], NC_POINTS, !spec.free[1]);
-    let nss = grid(spec.lower[2], spec.upper[2], NS_POINTS, !spec.free[2]);
-    let ncs = if spec.free[1] { ncs } else { vec![spec.x[1]] };
-    let nss = if spec.free[2] { nss } else { vec![spec.x[2]] };
-    let shifts = if spec.free[4] { SHIFTS } else { 1 };
+    let ncs = if spec.free[1] {
+        grid(spec.lower[1], spec.upper[1], NC_POINTS)
+    } else {
+        vec![spec.x[1]]
+    };
+    let nss = if spec.free[2] {
+        grid(spec.lower[2], spec.upper[2], NS_POINTS)
+    } else {
+        vec![spec.x[2]]
+    };
+    let shifts = if scan_phase { SHIFTS } else { 1 };
     let mut found: Vec<(f64, [f64; NX])> = Vec::new();
     let mut z0 = vec![0.0; m * GRID];
     let mut zt = vec![0.0; m * GRID];
@@ -263,10 +273,17 @@ pub(crate) fn starts(model: &TrackModel, spec: &ScreenSpec, k: usize) -> Result<
                     let mut xs = x;
                     xs[0] = theta0 + dt;
                     xs[3] = delta0 + dd;
-                    xs[4] = if spec.free[4] {
-                        clamp(4, js as f64 / GRID as f64)
+                    xs[4] = if scan_phase {
+                        // Any whole number of cycles is the same gait: take
+                        // the representative inside the bounds.
+                        let p = js as f64 / GRID as f64;
+                        if spec.lower[4].is_finite() {
+                            p + (spec.lower[4] - p).ceil()
+                        } else {
+                            p
+                        }
                     } else {
-                        spec.x[4]
+                        fixed_phase
                     };
                     best = Some((cost, xs));
                 }

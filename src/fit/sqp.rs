@@ -22,13 +22,22 @@
 //! A link whose linearized strain cannot reach its limit anywhere in the
 //! box is left out of that step's QP: its row could never bind, so the QP
 //! is the same. The QP keeps its sparsity pattern from step to step and is
-//! updated in place; its link block grows (rarely) when more links matter.
+//! updated in place; its link block is rebuilt only when it is too small
+//! or four times too big for the links that matter.
+//!
+//! Convergence (as SciPy's `least_squares` tests it): a kept step whose
+//! actual and predicted decrease are below 1e-8 of the merit, a QP step
+//! below 1e-6 natural units that the box did not limit, or a box shrunk
+//! below 1e-6 natural units (no longer step improves the merit: typically
+//! the kink where a link's peak moves from one sample to the next). The
+//! run has then converged if it is within the backed-off limits, else it
+//! ends `Infeasible`.
 
 use super::model::{StrainModel, TrackModel};
 use super::{FitStatus, Loss, NX};
 use argmin::core::{
     observers::Observe, Error as ArgminError, IterState, Problem, Solver, State, TerminationReason,
-    TerminationStatus, KV,
+    KV,
 };
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -205,9 +214,10 @@ impl StepQp {
             self.b[j] = hi[j];
             self.b[n + j] = -lo[j];
         }
-        for l in 0..self.cap {
-            self.b[2 * n + l] = if l < k { rhs[l] } else { 1.0 };
-        }
+        // Unused link rows read 0 <= 1 (their slack entry -s <= 1 holds too).
+        let links = &mut self.b[2 * n..2 * n + self.cap];
+        links.fill(1.0);
+        links[..k].copy_from_slice(rhs);
         let updated = self
             .solver
             .update_P(&self.p_nz)
@@ -341,13 +351,6 @@ impl<'m, 'a> Sqp<'m, 'a> {
     }
 }
 
-fn finish(
-    state: FitState,
-    reason: TerminationReason,
-) -> Result<(FitState, Option<KV>), ArgminError> {
-    Ok((state.terminate_with(reason), None))
-}
-
 impl Solver<RunSpec, FitState> for Sqp<'_, '_> {
     fn name(&self) -> &str {
         "raygait trust-region Gauss-Newton SQP"
@@ -460,8 +463,13 @@ impl Solver<RunSpec, FitState> for Sqp<'_, '_> {
             }
         }
         let need = rhs.len();
-        let qp_small = self.qp.as_ref().is_none_or(|q| q.cap < need);
-        if qp_small {
+        // Spare rows still cost the interior point: shrink a block that
+        // has become four times too big, as well as grow one too small.
+        let resize = self
+            .qp
+            .as_ref()
+            .is_none_or(|q| q.cap < need || (q.cap > 16 && 4 * need < q.cap));
+        if resize {
             let cap = need.next_power_of_two().max(16);
             self.qp = Some(StepQp::new(n, cap, self.strain.is_some()).map_err(ArgminError::msg)?);
         }
@@ -497,7 +505,10 @@ impl Solver<RunSpec, FitState> for Sqp<'_, '_> {
             self.radius *= 0.25;
             if self.failures >= 3 || self.radius < XTOL {
                 self.outcome = Some(FitStatus::NumericalError);
-                return finish(state, TerminationReason::SolverExit("QP failed".into()));
+                return Ok((
+                    state.terminate_with(TerminationReason::SolverExit("QP failed".into())),
+                    None,
+                ));
             }
             let merit = self.merit(&self.cur);
             return Ok((state.param(self.cur.x.to_vec()).cost(merit), None));
@@ -601,10 +612,6 @@ impl Solver<RunSpec, FitState> for Sqp<'_, '_> {
             ));
         }
         Ok((state, Some(kv)))
-    }
-
-    fn terminate(&mut self, _state: &FitState) -> TerminationStatus {
-        TerminationStatus::NotTerminated
     }
 }
 

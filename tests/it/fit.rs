@@ -132,8 +132,8 @@ fn margin_skeleton_gives_bit_identical_station_displacement() {
             evaluate(&skel, &mut a, &g).expect("full");
             evaluate(&margin, &mut b, &g).expect("margin");
             for k in 0..17 {
-                for i in 0..c.len() {
-                    assert_eq!(st.z(&a, k, i), st.z(&b, k, i), "{name} station {}", c[i]);
+                for (i, ci) in c.iter().enumerate() {
+                    assert_eq!(st.z(&a, k, i), st.z(&b, k, i), "{name} station {ci}");
                     assert_eq!(st.z_gradient(&a, k, i), st.z_gradient(&b, k, i));
                 }
             }
@@ -835,5 +835,38 @@ fn fit_problem_files_run_and_write_their_outputs() {
                 .expect("json");
         assert!(json["nrmse"].as_f64().is_some());
         assert!(out.join("fit.png").is_file());
+    }
+}
+
+#[test]
+fn multi_start_finds_random_gaits_on_both_skeletons() {
+    // Without noise the cost is zero only at the truth: any other end is a
+    // local minimum the screen let through. With 4% noise the stated
+    // tolerances hold.
+    let mut rng = Rng(2024);
+    for name in ["cownose", "atlantic"] {
+        let skel = skeleton(name);
+        for k in 0..16 {
+            let truth = Truth {
+                theta_max_deg: rng.range(1.0, 2.5),
+                nc: rng.range(0.0, 2.0),
+                ns: rng.range(-0.4, 0.4),
+                delta_deg: rng.range(-1.0, 2.0),
+                phase: rng.uniform(),
+                period_s: 1.0,
+            };
+            let (noise, tol) = if k % 2 == 0 {
+                (0.0, [1e-4, 1e-4, 1e-4, 1e-4, 1e-5, 0.0])
+            } else {
+                (0.04, [0.15, 0.15, 0.3, 0.15, 0.05, 0.0])
+            };
+            let t = synth(&skel, &truth, 30, 1.0, noise, k);
+            let o = fit(&skel, &t, &period_given(1.0));
+            let what = format!(
+                "{name}, noise {noise}: theta {:.3} nc {:.3} ns {:.3} delta {:.3} phase {:.3}",
+                truth.theta_max_deg, truth.nc, truth.ns, truth.delta_deg, truth.phase
+            );
+            assert_close(&o, &truth, tol, &what);
+        }
     }
 }
