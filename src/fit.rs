@@ -21,7 +21,8 @@
 //!
 //! Method: starting points from a screen (`screen`), then a trust-region
 //! Gauss-Newton SQP with one clarabel QP a step (`sqp`), run in argmin's
-//! `Executor`. With strain limits, every link's linearized peak strain
+//! `Executor` from each of the best few starts (a run that comes within
+//! 0.01 natural units of an earlier start's minimum stops there). With strain limits, every link's linearized peak strain
 //! (over 100 uniform samples a cycle, by default) enters each QP. When the
 //! unconstrained best fit breaks a limit, the constrained SQP runs from
 //! each unconstrained solution and the best gait within every limit is
@@ -41,7 +42,7 @@ mod screen;
 mod sqp;
 
 pub use model::{gait_of, margin_skeleton, TrackModel};
-pub use sqp::{FitState, Progress};
+pub use sqp::{FitState, Progress, BACKOFF};
 
 use crate::error::{Error, Result};
 use crate::gait::Gait;
@@ -414,8 +415,10 @@ pub struct FitReport {
     pub warnings: Vec<String>,
     /// The track.
     pub track: TrackSummary,
-    /// Starts refined.
+    /// Starts refined by Gauss-Newton.
     pub starts: usize,
+    /// Distinct least-squares minima they reached.
+    pub minima: usize,
 }
 
 /// A fit: its report and the gaits it found.
@@ -448,8 +451,9 @@ fn run(
     x0: [f64; NX],
     max_iters: u64,
     progress: Option<String>,
-) -> Result<RunEnd> {
-    let solver = Sqp::new(model, strain);
+    known: Vec<[f64; NX]>,
+) -> Result<Option<RunEnd>> {
+    let solver = Sqp::new(model, strain, known);
     let mut exec = Executor::new(spec.clone(), solver)
         .configure(|s| s.param(x0.to_vec()).max_iters(max_iters));
     if let Some(label) = progress {
@@ -465,13 +469,16 @@ fn run(
             Some(TerminationReason::MaxItersReached) => FitStatus::MaxIterations,
             _ => FitStatus::Stalled,
         });
-    Ok(RunEnd {
+    if res.solver.joined {
+        return Ok(None);
+    }
+    Ok(Some(RunEnd {
         x: res.solver.x(),
         cost: res.solver.cost(),
         status,
         iterations: res.state.get_iter(),
         best_feasible: res.solver.best_feasible,
-    })
+    }))
 }
 
 /// Statistics at one gait.
@@ -830,7 +837,7 @@ impl Setup {
 }
 
 /// Runs the solver from each of `starts` (the start itself when nothing is
-/// free).
+/// free). A run that joins an earlier one's minimum adds no end.
 fn runs(
     model: &mut TrackModel,
     mut strain: Option<&mut StrainModel<'_>>,
@@ -841,21 +848,24 @@ fn runs(
 ) -> Result<Vec<RunEnd>> {
     let mut ends = Vec::with_capacity(starts.len());
     for (i, x0) in starts.iter().enumerate() {
-        ends.push(if spec.free.is_empty() {
-            fixed_end(model, spec, x0)?
-        } else {
-            let label = settings
-                .progress
-                .then(|| format!("{stage} start {}", i + 1));
-            run(
-                model,
-                strain.as_deref_mut(),
-                spec,
-                *x0,
-                settings.max_iters,
-                label,
-            )?
-        });
+        if spec.free.is_empty() {
+            ends.push(fixed_end(model, spec, x0)?);
+            continue;
+        }
+        let label = settings
+            .progress
+            .then(|| format!("{stage} start {}", i + 1));
+        let known = ends.iter().map(|e: &RunEnd| e.x).collect();
+        let end = run(
+            model,
+            strain.as_deref_mut(),
+            spec,
+            *x0,
+            settings.max_iters,
+            label,
+            known,
+        )?;
+        ends.extend(end);
     }
     Ok(ends)
 }
@@ -996,6 +1006,7 @@ pub fn fit_track(
     };
     let starts = screen::starts(&model, &screen_spec, settings.starts)?;
     let mut ends = runs(&mut model, None, &spec, &starts, settings, "least-squares")?;
+    let minima = distinct(&ends, &spec).len();
     let mut loss_scale_mm = None;
     if settings.loss != Loss::Linear {
         let best = best_of(&ends)?;
@@ -1095,6 +1106,7 @@ pub fn fit_track(
             peak_to_peak_mm: track.peak_to_peak(),
         },
         starts: starts.len(),
+        minima,
     };
     Ok(FitOutcome {
         gait: gait_of(&chosen_x),
@@ -1259,7 +1271,12 @@ impl FitSolution {
             None => {}
         }
         if !self.active_regions.is_empty() {
-            let _ = write!(out, "; binding regions: {}", self.active_regions.join(", "));
+            let what = if self.feasible == Some(false) {
+                "regions at or over their limit"
+            } else {
+                "binding regions"
+            };
+            let _ = write!(out, "; {what}: {}", self.active_regions.join(", "));
         }
     }
 }

@@ -197,7 +197,16 @@ pub(crate) struct StrainModel<'a> {
     pub(crate) skel: &'a Skeleton,
     pub(crate) limits: &'a Limits,
     pub(crate) ws: Workspace,
+    /// One-sample workspaces at uniform sample j, built when first needed.
+    single: Vec<Option<Workspace>>,
 }
+
+/// Links within this fraction of their limit also get constraints at the
+/// samples beside their peak sample.
+const NEAR: f64 = 0.02;
+
+/// At most this many neighbouring samples are evaluated per point.
+const MAX_NEIGHBOURS: usize = 8;
 
 impl<'a> StrainModel<'a> {
     pub(crate) fn new(skel: &'a Skeleton, limits: &'a Limits, samples: usize) -> Result<Self> {
@@ -209,6 +218,7 @@ impl<'a> StrainModel<'a> {
             skel,
             limits,
             ws: Workspace::uniform(skel, samples, opts)?,
+            single: vec![None; samples],
         })
     }
 
@@ -232,6 +242,63 @@ impl<'a> StrainModel<'a> {
             row[..4].copy_from_slice(&g[..4]);
             row[4] = 0.0;
             row[5] = 0.0;
+        }
+        Ok(())
+    }
+
+    /// The strain and gradient of each link within [`NEAR`] of its limit
+    /// (by `eps`, the peaks at `x`) at the two uniform samples beside its
+    /// peak sample, into `out` as (link, strain, gradient).
+    ///
+    /// The sampled peak is the largest of smooth per-sample strains; near
+    /// a limit its sample can move to a neighbour within one step, and a
+    /// constraint linearized at the old sample alone would then mislead
+    /// the step. The neighbours' own linearizations close that gap.
+    pub(crate) fn neighbours(
+        &mut self,
+        x: &[f64; NX],
+        eps: &[f64],
+        out: &mut Vec<(usize, f64, [f64; NX])>,
+    ) -> Result<()> {
+        out.clear();
+        let n = self.single.len();
+        let mut near: Vec<(f64, usize)> = (0..self.links())
+            .map(|l| (eps[l] / self.limits.link[l], l))
+            .filter(|&(share, _)| share >= 1.0 - NEAR)
+            .collect();
+        near.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut samples: Vec<usize> = Vec::new();
+        let mut wanted: Vec<(usize, usize)> = Vec::new();
+        for &(_, l) in &near {
+            let k = self.ws.peak_sample(l);
+            for j in [(k + n - 1) % n, (k + 1) % n] {
+                if !samples.contains(&j) {
+                    if samples.len() == MAX_NEIGHBOURS {
+                        continue;
+                    }
+                    samples.push(j);
+                }
+                wanted.push((l, j));
+            }
+        }
+        let gait = strain_gait(x);
+        for &j in &samples {
+            if self.single[j].is_none() {
+                let opts = EvalOptions {
+                    derivatives: true,
+                    record: false,
+                };
+                let phase = [j as f64 / n as f64];
+                self.single[j] = Some(Workspace::with_phases(self.skel, &phase, opts)?);
+            }
+            let Some(ws) = self.single[j].as_mut() else {
+                continue;
+            };
+            evaluate(self.skel, ws, &gait)?;
+            for &(l, _) in wanted.iter().filter(|w| w.1 == j) {
+                let g = ws.peak_strain_gradient(l);
+                out.push((l, ws.peak_strain(l), [g[0], g[1], g[2], g[3], 0.0, 0.0]));
+            }
         }
         Ok(())
     }

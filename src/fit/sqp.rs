@@ -16,8 +16,14 @@
 //! linearized constraints hold. A step is kept when the merit
 //! F + mu * max(0, max_l (eps_l / lim_l - (1 - beta))) falls by at least
 //! 1e-4 of what the model predicts; the box grows after good steps and
-//! shrinks after bad ones. beta = 1e-3 keeps iterates just inside the
+//! shrinks after bad ones. beta = 1e-4 keeps iterates just inside the
 //! limits, so the final gait passes the exact check.
+//!
+//! The sampled peak of a link is the largest of its smooth per-sample
+//! strains, so it has kinks where the peak moves to the next sample. Links
+//! within 2% of their limit therefore also get rows at the two samples
+//! beside their peak sample (see `StrainModel::neighbours`): the QP then
+//! sees the kink coming instead of stepping across it.
 //!
 //! A link whose linearized strain cannot reach its limit anywhere in the
 //! box is left out of that step's QP: its row could never bind, so the QP
@@ -48,8 +54,10 @@ use clarabel::solver::{
 /// argmin's state for the fit: parameters are the NX unknowns, cost the merit.
 pub type FitState = IterState<Vec<f64>, (), (), (), (), f64>;
 
-/// Back-off beta of the strain limits (relative).
-pub(crate) const BACKOFF: f64 = 1e-3;
+/// Back-off beta of the strain limits (relative): the solver keeps every
+/// link within (1 - beta) of its limit, so that its answer passes the exact
+/// check; it is optimal for those slightly tighter limits.
+pub const BACKOFF: f64 = 1e-4;
 const ETA: f64 = 1e-4;
 const FTOL: f64 = 1e-8;
 const XTOL: f64 = 1e-6;
@@ -256,6 +264,9 @@ struct Point {
     viol: f64,
     /// Every link within its exact limit.
     feasible: bool,
+    /// Near-limit links at the samples beside their peak: (link, strain,
+    /// gradient).
+    extra: Vec<(usize, f64, [f64; NX])>,
 }
 
 /// The SQP solver (argmin `Solver`).
@@ -272,10 +283,25 @@ pub(crate) struct Sqp<'m, 'a> {
     pub(crate) outcome: Option<FitStatus>,
     /// The lowest-cost iterate within the exact limits: (x, loss cost).
     pub(crate) best_feasible: Option<([f64; NX], f64)>,
+    /// Minima earlier starts of this stage reached.
+    known: Vec<[f64; NX]>,
+    /// The run came within [`JOIN`] of one of them and stopped there.
+    pub(crate) joined: bool,
 }
 
+/// A run of a least-squares stage whose kept iterate comes within this
+/// many natural units of an earlier start's minimum (every unknown, phase
+/// modulo 1) stops: it would only find that minimum again.
+const JOIN: f64 = 0.01;
+
 impl<'m, 'a> Sqp<'m, 'a> {
-    pub(crate) fn new(model: &'m mut TrackModel, strain: Option<&'m mut StrainModel<'a>>) -> Self {
+    /// A solver on `model`, within `strain`'s limits when given; `known`
+    /// are the minima earlier starts of the stage reached.
+    pub(crate) fn new(
+        model: &'m mut TrackModel,
+        strain: Option<&'m mut StrainModel<'a>>,
+        known: Vec<[f64; NX]>,
+    ) -> Self {
         let n = model.len();
         let links = strain.as_ref().map_or(0, |s| s.links());
         let point = Point {
@@ -287,6 +313,7 @@ impl<'m, 'a> Sqp<'m, 'a> {
             f: 0.0,
             viol: 0.0,
             feasible: true,
+            extra: Vec::new(),
         };
         Sqp {
             model,
@@ -299,6 +326,8 @@ impl<'m, 'a> Sqp<'m, 'a> {
             failures: 0,
             outcome: None,
             best_feasible: None,
+            known,
+            joined: false,
         }
     }
 
@@ -332,6 +361,9 @@ impl<'m, 'a> Sqp<'m, 'a> {
             for (e, lim) in p.eps.iter().zip(&s.limits.link) {
                 p.viol = p.viol.max(e / lim - (1.0 - BACKOFF));
                 p.feasible &= e <= lim;
+            }
+            if s.neighbours(&p.x, &p.eps, &mut p.extra).is_err() {
+                return false;
             }
         }
         p.f.is_finite()
@@ -442,9 +474,19 @@ impl Solver<RunSpec, FitState> for Sqp<'_, '_> {
         let mut rows = Vec::new();
         let mut rhs = Vec::new();
         if let Some(s) = self.strain.as_ref() {
-            for (l, &lim) in s.limits.link.iter().enumerate() {
-                let u = self.cur.eps[l] / lim - (1.0 - BACKOFF);
-                let grad = &self.cur.geps[l * NX..(l + 1) * NX];
+            let peaks = s
+                .limits
+                .link
+                .iter()
+                .enumerate()
+                .map(|(l, &lim)| (lim, self.cur.eps[l], &self.cur.geps[l * NX..(l + 1) * NX]));
+            let beside = self
+                .cur
+                .extra
+                .iter()
+                .map(|(l, e, g)| (s.limits.link[*l], *e, g.as_slice()));
+            for (lim, eps, grad) in peaks.chain(beside) {
+                let u = eps / lim - (1.0 - BACKOFF);
                 let a: Vec<f64> = spec
                     .free
                     .iter()
@@ -581,6 +623,27 @@ impl Solver<RunSpec, FitState> for Sqp<'_, '_> {
             "accepted" => accepted;
         );
         let state = state.param(self.cur.x.to_vec()).cost(merit);
+        if accepted && self.strain.is_none() {
+            let x = self.cur.x;
+            let near = |k: &[f64; NX]| {
+                spec.free.iter().all(|&j| {
+                    let mut d = (x[j] - k[j]).abs();
+                    if j == 4 {
+                        d = d.rem_euclid(1.0).min(1.0 - d.rem_euclid(1.0));
+                    }
+                    d <= JOIN * spec.scale[j]
+                })
+            };
+            if self.known.iter().any(near) {
+                self.joined = true;
+                return Ok((
+                    state.terminate_with(TerminationReason::SolverExit(
+                        "joined an earlier start's minimum".into(),
+                    )),
+                    Some(kv),
+                ));
+            }
+        }
         if accepted {
             let actual = merit - trial_merit.min(merit);
             let small = FTOL * merit.max(f64::MIN_POSITIVE);

@@ -4,7 +4,7 @@
 use crate::common::{chains, raygait, shipped, skeleton, temp_dir, Rng};
 use raygait::fit::{
     fit_track, gait_of, margin_skeleton, Constraint, FitOutcome, FitSettings, FitStatus, Loss,
-    TrackModel, BINDING_TOL, NX,
+    TrackModel, BACKOFF, BINDING_TOL, NX,
 };
 use raygait::kinematics::{evaluate, EvalOptions, Stations, Workspace};
 use raygait::regions::{Limits, RegionSet, Verdict};
@@ -473,30 +473,54 @@ fn constrained_fit_stays_within_every_link_limit_and_names_the_binding_region() 
         "some region is at its limit: relative margin {tight}"
     );
     // Brute force: along theta_max and delta (the others at the returned
-    // gait), no gait within every limit fits better.
+    // gait), and at random gaits close by, no gait within every limit
+    // (backed off by BACKOFF, as the solver keeps them) fits better.
     let x = unknowns(&o);
     let mut model = TrackModel::new(&skel, &t, false).expect("model");
     let best = cost(&mut model, &x);
     let mut ws = Workspace::uniform(&skel, 100, EvalOptions::default()).expect("ws");
+    let mut within = |y: &[f64; NX]| {
+        let g = Gait {
+            phase: 0.0,
+            ..gait_of(y)
+        };
+        evaluate(&skel, &mut ws, &g).expect("evaluate");
+        (0..limits.link.len()).all(|l| ws.peak_strain(l) <= limits.link[l] * (1.0 - BACKOFF))
+    };
+    let mut tried = Vec::new();
     for j in [0, 3] {
         for k in 0..=60 {
             let mut y = x;
             y[j] = x[j] * (0.8 + 0.4 * k as f64 / 60.0);
-            let g = Gait {
-                phase: 0.0,
-                ..gait_of(&y)
-            };
-            evaluate(&skel, &mut ws, &g).expect("evaluate");
-            let ok = (0..limits.link.len()).all(|l| ws.peak_strain(l) <= limits.link[l]);
-            if ok {
-                let c = cost(&mut model, &y);
-                assert!(
-                    c >= best * (1.0 - 1e-6),
-                    "unknown {j}: feasible cost {c} < {best}"
-                );
-            }
+            tried.push(y);
         }
     }
+    let mut rng = Rng(52);
+    let scale = [1f64.to_radians(), 0.5, 0.5, 1f64.to_radians(), 0.1];
+    for radius in [0.1, 0.01] {
+        for _ in 0..150 {
+            let mut y = x;
+            for (j, s) in scale.iter().enumerate() {
+                y[j] += radius * s * rng.range(-1.0, 1.0);
+            }
+            tried.push(y);
+        }
+    }
+    let mut feasible = 0;
+    for y in &tried {
+        if within(y) {
+            feasible += 1;
+            let c = cost(&mut model, y);
+            assert!(
+                c >= best * (1.0 - 1e-9),
+                "{y:?}: feasible cost {c} < {best}"
+            );
+        }
+    }
+    assert!(
+        feasible > 100,
+        "the scan met the limits often enough: {feasible}"
+    );
 }
 
 #[test]
