@@ -83,7 +83,10 @@ pub struct Track {
 impl Track {
     /// Time spanned (s): last minus first sample time.
     pub fn duration(&self) -> f64 {
-        self.times[self.times.len() - 1] - self.times[0]
+        match (self.times.first(), self.times.last()) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        }
     }
 
     /// Time the frames cover (s): the duration plus one median frame
@@ -792,27 +795,24 @@ pub fn parse_dlc(text: &str, file: &Path, opts: &DlcOptions) -> Result<Track> {
             return Err(at(InputError::FrameOrder { frame, previous: p }));
         }
         previous = Some(frame);
-        let read = |k: usize, part: &str| -> Result<Option<f64>> {
+        // (coordinate, likelihood) of body part `k`; the coordinate is
+        // `None` when missing or below the cutoff.
+        let read = |k: usize, part: &str| -> Result<(Option<f64>, f64)> {
             let v = maybe_number(&rec[1 + 3 * k + coord], &format!("{part}.{axis}")).map_err(at)?;
             let p = maybe_number(&rec[3 + 3 * k], &format!("{part}.likelihood")).map_err(at)?;
             Ok(match (v, p) {
-                (Some(v), Some(p)) if p >= opts.likelihood_cutoff => Some(v),
-                _ => None,
+                (Some(v), Some(p)) if p >= opts.likelihood_cutoff => (Some(v), p.clamp(0.0, 1.0)),
+                (_, p) => (None, p.unwrap_or(0.0).clamp(0.0, 1.0)),
             })
         };
         let rest = match (&opts.rest, reference) {
-            (RestPlane::Reference(p), Some(k)) => read(k, p)?,
+            (RestPlane::Reference(p), Some(k)) => read(k, p)?.0,
             (RestPlane::Fixed(z), _) => Some(*z),
             (RestPlane::Reference(_), None) => None,
         };
         let t = frame as f64 / opts.fps;
         for (k, part, c) in &mapped {
-            let v = read(*k, part)?;
-            let likelihood = maybe_number(&rec[3 + 3 * k], "likelihood")
-                .ok()
-                .flatten()
-                .unwrap_or(0.0)
-                .clamp(0.0, 1.0);
+            let (v, likelihood) = read(*k, part)?;
             let z = match (v, rest) {
                 (Some(v), Some(c0)) => Some(sign * (v - c0) / opts.px_per_mm),
                 _ => None,

@@ -81,8 +81,8 @@ pub fn margin_skeleton(skel: &Skeleton, stations: &[f64]) -> Result<Skeleton> {
 }
 
 /// The residual function of the fit: data, weights, and a workspace at
-/// the track's sample phases. Unknowns `x` are (theta_max [rad], Nc, Ns,
-/// delta [rad], phase [cycles], T [s]).
+/// the track's sample phases. Unknowns `x` are (theta_max (rad), Nc, Ns,
+/// delta (rad), phase (cycles), T (s)).
 pub struct TrackModel {
     pub(crate) margin: Skeleton,
     pub(crate) stations: Stations,
@@ -230,10 +230,10 @@ impl<'a> StrainModel<'a> {
     ///
     /// The peak over a whole cycle depends on neither the phase offset nor
     /// the period, so the cycle is sampled from its origin (the gait with
-    /// phase 0, see [`strain_gait`]) and those two gradient entries are
+    /// phase 0, see `strain_gait`) and those two gradient entries are
     /// zero: a sampled peak that moved with the phase would let the solver
     /// dodge a peak between samples.
-    pub fn eval(&mut self, x: &[f64; NX], eps: &mut [f64], grad: &mut [f64]) -> Result<()> {
+    pub(crate) fn eval(&mut self, x: &[f64; NX], eps: &mut [f64], grad: &mut [f64]) -> Result<()> {
         evaluate(self.skel, &mut self.ws, &strain_gait(x))?;
         for l in 0..self.links() {
             eps[l] = self.ws.peak_strain(l);
