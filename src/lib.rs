@@ -14,6 +14,7 @@ pub mod envelope;
 pub mod envelope_plot;
 pub mod error;
 pub mod fastmath;
+pub mod fit;
 pub mod gait;
 pub mod io;
 pub mod irjp;
@@ -34,6 +35,7 @@ pub mod study_plots;
 pub mod swap;
 pub mod synth;
 pub mod tensile;
+pub mod track;
 pub mod transplant;
 pub mod vtk;
 

@@ -52,6 +52,12 @@ enum Command {
     /// indices, Morris effects.
     #[command(subcommand)]
     Sensitivity(cli::sensitivity::SensitivityCmd),
+    /// Fit gait inputs to a tracked fin edge (tidy or DeepLabCut CSV),
+    /// within strain limits when --regions is given.
+    Fit(Box<cli::fit::FitArgs>),
+    /// Track tools: synthetic tracks, reading a track.
+    #[command(subcommand)]
+    Track(cli::track::TrackCmd),
 }
 
 fn main() -> ExitCode {
@@ -66,6 +72,8 @@ fn main() -> ExitCode {
         Command::Rigidity(a) => cli::rigidity::run(a),
         Command::Irjp(a) => cli::irjp::run(a),
         Command::Sensitivity(c) => cli::sensitivity::run(c),
+        Command::Fit(a) => cli::fit::run(*a),
+        Command::Track(c) => cli::track::run(c),
     };
     match result {
         Ok(code) => code,

@@ -7,6 +7,7 @@
 
 use crate::envelope::{EnvelopeSetup, Study};
 use crate::error::{toml_error, Error, InputError, Result};
+use crate::fit::{fit_track, Constraint, FitCurves, FitSettings};
 use crate::gait::{Gait, GaitDeg};
 use crate::io::write_atomic;
 use crate::kinematics::{evaluate, EvalOptions, Workspace};
@@ -14,6 +15,7 @@ use crate::maxamp::{maximize, MaxAmpSettings, Model, SpaceSpec, Target};
 use crate::regions::{Limits, RegionSet};
 use crate::report::{links_csv, positions_csv, SimulateSummary};
 use crate::skeleton::{read_skeleton, Skeleton, SkeletonOptions};
+use crate::track::{read_track, DlcConfig};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -38,6 +40,48 @@ pub enum Problem {
     Sobol(crate::studies::SobolProblem),
     /// Morris effects over gait and IRJP factors (`studies::MorrisProblem`).
     Morris(crate::studies::MorrisProblem),
+    /// Gait inputs fitted to a tracked fin edge.
+    Fit(Box<FitProblem>),
+}
+
+/// `kind = "fit"`: gait inputs fitted to a track, within strain limits when
+/// `regions` is given. Writes `fit.json` (the `fit --json` object) and,
+/// unless `plot = false`, `fit.svg` and `fit.png`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitProblem {
+    /// Free text shown in reports.
+    #[serde(default)]
+    pub title: String,
+    /// Skeleton joint table.
+    pub skeleton: PathBuf,
+    /// Flatness tolerance (mm); default 1% of the chord.
+    #[serde(default)]
+    pub max_rest_z: Option<f64>,
+    /// Track: tidy CSV or DeepLabCut CSV.
+    pub track: PathBuf,
+    /// DeepLabCut sidecar TOML (needed for a DeepLabCut track).
+    #[serde(default)]
+    pub dlc: Option<PathBuf>,
+    /// Region file of failure-strain limits.
+    #[serde(default)]
+    pub regions: Option<PathBuf>,
+    /// Level k of the limits.
+    #[serde(default)]
+    pub level: f64,
+    /// Fit settings (`[fit]`, `[fit.fix]`, `[fit.bounds]`).
+    #[serde(default)]
+    pub fit: FitSettings,
+    /// Output folder.
+    #[serde(default)]
+    pub output_dir: Option<PathBuf>,
+    /// Write the model-against-data figure.
+    #[serde(default = "default_plot")]
+    pub plot: bool,
+}
+
+fn default_plot() -> bool {
+    true
 }
 
 /// `kind = "maxamp"`: the largest feasible amplitude of one skeleton.
@@ -170,6 +214,23 @@ impl LoadedProblem {
         }
     }
 
+    /// A file named in the problem under key `item`, which must exist.
+    pub fn existing(&self, item: &str, p: &Path) -> Result<PathBuf> {
+        let full = self.resolve(p);
+        if !full.is_file() {
+            return Err(Error::input(
+                &self.path,
+                None,
+                InputError::MissingFile {
+                    item: item.into(),
+                    target: full.display().to_string(),
+                    reason: "no such file".into(),
+                },
+            ));
+        }
+        Ok(full)
+    }
+
     /// Reads a skeleton named in the problem (`item` names the key in errors).
     pub fn skeleton(
         &self,
@@ -221,16 +282,82 @@ pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
         Problem::Transplant(p) => run_transplant(lp, p),
         Problem::Sobol(p) => run_sobol(lp, p),
         Problem::Morris(p) => run_morris(lp, p),
+        Problem::Fit(p) => run_fit(lp, p),
     }
+}
+
+fn run_fit(lp: &LoadedProblem, p: &FitProblem) -> Result<Vec<String>> {
+    let (skel, mut lines) = lp.skeleton("skeleton", &p.skeleton, p.max_rest_z)?;
+    let track_path = lp.existing("track", &p.track)?;
+    let dlc = match &p.dlc {
+        Some(d) => Some(DlcConfig::read(&lp.existing("dlc", d)?)?.resolve()?),
+        None => None,
+    };
+    let track = read_track(&track_path, dlc.as_ref())?;
+    lines.extend(track.warnings.iter().map(|w| format!("warning: {w}")));
+    let regions = match &p.regions {
+        Some(r) => {
+            let set = RegionSet::read(&lp.existing("regions", r)?)?;
+            let limits = Limits::new(&skel, &set, p.level)?;
+            Some((set, limits))
+        }
+        None => None,
+    };
+    let constraint = regions
+        .as_ref()
+        .map(|(set, limits)| Constraint { set, limits });
+    let outcome = fit_track(&skel, &track, constraint, &p.fit)?;
+    let dir = lp.output_dir(&p.output_dir);
+    let json = serde_json::to_string_pretty(&outcome.report)
+        .map_err(|e| Error::setting("report", e.to_string()))?;
+    write_atomic(&dir.join("fit.json"), json.as_bytes())?;
+    if p.plot {
+        let curves = FitCurves::new(&skel, &track, &outcome, 200)?;
+        let r = &outcome.report.fit;
+        let title = format!(
+            "{}: theta_max {:.3} deg, Nc {:.3}, Ns {:.3}, delta {:.3} deg, nrmse {:.2}%",
+            if p.title.is_empty() {
+                track_path.display().to_string()
+            } else {
+                p.title.clone()
+            },
+            r.theta_max_deg,
+            r.nc,
+            r.ns,
+            r.delta_deg,
+            100.0 * r.nrmse
+        );
+        crate::plot::save(
+            &crate::plot::fit::FitFigure {
+                curves: &curves,
+                title,
+            },
+            &dir.join("fit"),
+            (1350, 820),
+        )?;
+    }
+    if !p.title.is_empty() {
+        lines.push(p.title.clone());
+    }
+    lines.push(outcome.human());
+    lines.extend(
+        outcome
+            .report
+            .warnings
+            .iter()
+            .map(|w| format!("warning: {w}")),
+    );
+    lines.push(format!("wrote {}", dir.display()));
+    Ok(lines)
 }
 
 fn run_transplant(
     lp: &LoadedProblem,
     p: &crate::studies::TransplantProblem,
 ) -> Result<Vec<String>> {
-    let source = missing(lp, "source", &p.source)?;
-    let target = missing(lp, "target", &p.target)?;
-    let regions = missing(lp, "regions", &p.regions)?;
+    let source = lp.existing("source", &p.source)?;
+    let target = lp.existing("target", &p.target)?;
+    let regions = lp.existing("regions", &p.regions)?;
     let dir = lp.output_dir(&p.output_dir);
     let oracle = crate::studies::default_oracle(&p.part1.into(), p.steps);
     let (_, lines) = crate::studies::run_transplant(
@@ -257,13 +384,13 @@ struct GlobalKeys<'a> {
 
 fn global_spec(lp: &LoadedProblem, k: GlobalKeys<'_>) -> Result<crate::sensitivity::FinSpec> {
     let skel = match k.skeleton {
-        Some(s) => Some(missing(lp, "skeleton", s)?),
+        Some(s) => Some(lp.existing("skeleton", s)?),
         None => None,
     };
     let base = crate::studies::global_base(skel.as_deref(), k.preset.as_deref())?;
     let regions = match k.regions {
         Some(r) => Some((
-            crate::regions::RegionSet::read(&missing(lp, "regions", r)?)?,
+            crate::regions::RegionSet::read(&lp.existing("regions", r)?)?,
             k.level,
         )),
         None => None,
@@ -394,26 +521,9 @@ fn run_limits(lp: &LoadedProblem, p: &LimitsProblem) -> Result<Vec<String>> {
     Ok(lines)
 }
 
-fn missing(lp: &LoadedProblem, item: &str, p: &Path) -> Result<PathBuf> {
-    let full = lp.resolve(p);
-    if full.is_file() {
-        Ok(full)
-    } else {
-        Err(Error::input(
-            &lp.path,
-            None,
-            InputError::MissingFile {
-                item: item.into(),
-                target: full.display().to_string(),
-                reason: "no such file".into(),
-            },
-        ))
-    }
-}
-
 fn run_maxamp(lp: &LoadedProblem, p: &MaxampProblem) -> Result<Vec<String>> {
     let (skel, mut lines) = lp.skeleton("skeleton", &p.skeleton, p.max_rest_z)?;
-    let set = RegionSet::read(&missing(lp, "regions", &p.regions)?)?;
+    let set = RegionSet::read(&lp.existing("regions", &p.regions)?)?;
     let limits = Limits::new(&skel, &set, p.level)?;
     let model = Model::with_regions(&skel, &set, &limits, p.target)?;
     let space = SpaceSpec {
@@ -442,8 +552,8 @@ fn run_maxamp(lp: &LoadedProblem, p: &MaxampProblem) -> Result<Vec<String>> {
 }
 
 fn run_envelope(lp: &LoadedProblem, p: &EnvelopeSetup) -> Result<Vec<String>> {
-    missing(lp, "skeleton", &p.skeleton)?;
-    missing(lp, "regions", &p.regions)?;
+    lp.existing("skeleton", &p.skeleton)?;
+    lp.existing("regions", &p.regions)?;
     let base = lp.path.parent().unwrap_or(Path::new("."));
     let study = Study::new(p, base)?;
     let dir = lp.output_dir(&p.output_dir);

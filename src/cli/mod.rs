@@ -1,6 +1,7 @@
 //! One module per command: its clap arguments and its handler.
 
 pub mod envelope;
+pub mod fit;
 pub mod irjp;
 pub mod limits;
 pub mod maxamp;
@@ -8,6 +9,7 @@ pub mod rigidity;
 pub mod sensitivity;
 pub mod simulate;
 pub mod skeleton;
+pub mod track;
 
 use std::path::Path;
 use std::process::ExitCode;
