@@ -13,6 +13,7 @@
 use crate::envelope::{table1, Envelope};
 use crate::maxamp::Param;
 use crate::plot::{de, Figure, FONT};
+use crate::strainmap::viridis;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -30,32 +31,6 @@ impl<'a> Heatmap<'a> {
     pub fn new(env: &'a Envelope) -> Self {
         Heatmap { env }
     }
-}
-
-/// Viridis, sampled at nine points and interpolated linearly.
-fn viridis(t: f64) -> RGBColor {
-    const P: [(u8, u8, u8); 9] = [
-        (68, 1, 84),
-        (71, 44, 122),
-        (59, 81, 139),
-        (44, 113, 142),
-        (33, 144, 141),
-        (39, 173, 129),
-        (92, 200, 99),
-        (170, 220, 50),
-        (253, 231, 37),
-    ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let x = t * 8.0;
-    let i = (x.floor() as usize).min(7);
-    let f = x - i as f64;
-    let mix = |a: u8, b: u8| (a as f64 + f * (b as f64 - a as f64)).round() as u8;
-    let (a, b) = (P[i], P[i + 1]);
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 const NO_GAIT: RGBColor = RGBColor(190, 190, 190);
