@@ -232,15 +232,4 @@ impl AmplitudeOracle for BisectionAmplitude {
     }
 }
 
-/// The fin-tip radial: the one whose margin joint has the largest x (the
-/// first, on a tie).
-pub fn tip_radial(skel: &Skeleton) -> usize {
-    (1..=skel.radials()).fold(1, |best, r| {
-        let x = skel.rest_joint(r, skel.segments(r)).x;
-        if x > skel.rest_joint(best, skel.segments(best)).x {
-            r
-        } else {
-            best
-        }
-    })
-}
+pub use crate::maxamp::tip_radial;

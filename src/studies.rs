@@ -7,8 +7,8 @@
 //!
 //! The largest feasible amplitude is asked of an [`AmplitudeOracle`] that
 //! every job takes as an argument. Callers (the CLI, `problem`) build it
-//! with [`default_oracle`], the one place to plug in another oracle; today
-//! it is [`BisectionAmplitude`] (see `amplitude`).
+//! with [`default_oracle`], the one place to plug in another oracle; it is
+//! `maxamp`'s one-dimensional search ([`crate::maxamp::MaxampOracle`]).
 
 use crate::amplitude::AmplitudeOracle;
 use crate::error::{Error, Result};
