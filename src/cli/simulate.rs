@@ -24,25 +24,39 @@ pub struct SkeletonInput {
     pub max_rest_z: Option<f64>,
 }
 
+/// The four gait inputs and the phase offset, in the units of the command line.
+#[derive(Args)]
+pub struct GaitArgs {
+    /// Amplitude of oscillation theta_max (degrees).
+    #[arg(long, allow_hyphen_values = true)]
+    pub theta_max: f64,
+    /// Chord-wise travelling wave number Nc.
+    #[arg(long, allow_hyphen_values = true)]
+    pub nc: f64,
+    /// Span-wise travelling wave number Ns.
+    #[arg(long, allow_hyphen_values = true)]
+    pub ns: f64,
+    /// Asymmetric shift delta (degrees).
+    #[arg(long, allow_hyphen_values = true)]
+    pub delta: f64,
+    /// Phase offset (cycles; for a track, at t = 0).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub phase: f64,
+}
+
+impl GaitArgs {
+    /// The gait, in radians inside.
+    pub fn gait(&self) -> Gait {
+        Gait::from_degrees(self.theta_max, self.nc, self.ns, self.delta, self.phase)
+    }
+}
+
 #[derive(Args)]
 pub struct SimulateArgs {
     #[command(flatten)]
     input: SkeletonInput,
-    /// Amplitude of oscillation theta_max (degrees).
-    #[arg(long, allow_hyphen_values = true)]
-    theta_max: f64,
-    /// Chord-wise travelling wave number Nc.
-    #[arg(long, allow_hyphen_values = true)]
-    nc: f64,
-    /// Span-wise travelling wave number Ns.
-    #[arg(long, allow_hyphen_values = true)]
-    ns: f64,
-    /// Asymmetric shift delta (degrees).
-    #[arg(long, allow_hyphen_values = true)]
-    delta: f64,
-    /// Phase offset (cycles).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    phase: f64,
+    #[command(flatten)]
+    gait: GaitArgs,
     /// Samples per cycle.
     #[arg(long, default_value_t = 100)]
     steps: usize,
@@ -119,7 +133,7 @@ pub fn load(a: &SkeletonInput) -> anyhow::Result<(raygait::Skeleton, Vec<String>
 /// Runs `simulate`.
 pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let (skel, _) = load(&a.input)?;
-    let gait = Gait::from_degrees(a.theta_max, a.nc, a.ns, a.delta, a.phase);
+    let gait = a.gait.gait();
     let color_by = ColorBy::from(a.color_by);
     if color_by == ColorBy::Share && a.regions.is_none() {
         anyhow::bail!("--color-by share colours by strain / regional limit: give --regions FILE");
@@ -159,7 +173,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
         .map_or_else(|| "fin".into(), |s| s.to_string_lossy().into_owned());
     let inputs = format!(
         "theta_max {} deg, Nc {}, Ns {}, delta {} deg",
-        a.theta_max, a.nc, a.ns, a.delta
+        a.gait.theta_max, a.gait.nc, a.gait.ns, a.gait.delta
     );
     if let Some(base) = &a.strain_map {
         let map = StrainMap::new(

@@ -1,10 +1,9 @@
 //! `raygait track`: synthetic tracks, and reading a track (tidy or
 //! DeepLabCut) as the fit would.
 
-use super::simulate::{load, SkeletonInput};
+use super::simulate::{load, GaitArgs, SkeletonInput};
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
-use raygait::gait::Gait;
 use raygait::io::write_atomic;
 use raygait::track::{
     read_track, synth_track, DlcConfig, DlcSynth, Track, TrackSynth, Vertical, DEFAULT_STATIONS,
@@ -136,21 +135,8 @@ pub enum Format {
 pub struct SynthArgs {
     #[command(flatten)]
     input: SkeletonInput,
-    /// Amplitude theta_max (degrees).
-    #[arg(long, allow_hyphen_values = true)]
-    theta_max: f64,
-    /// Chord-wise wave number Nc.
-    #[arg(long, allow_hyphen_values = true)]
-    nc: f64,
-    /// Span-wise wave number Ns.
-    #[arg(long, allow_hyphen_values = true)]
-    ns: f64,
-    /// Asymmetric shift delta (degrees).
-    #[arg(long, allow_hyphen_values = true)]
-    delta: f64,
-    /// Phase offset (cycles) at t = 0.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    phase: f64,
+    #[command(flatten)]
+    gait: GaitArgs,
     /// Gait period (s).
     #[arg(long, default_value_t = 1.0)]
     period: f64,
@@ -231,7 +217,7 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
         a.stations.clone()
     };
     let p = TrackSynth {
-        gait: Gait::from_degrees(a.theta_max, a.nc, a.ns, a.delta, a.phase),
+        gait: a.gait.gait(),
         period_s: a.period,
         stations: stations.clone(),
         frames: a.frames,
@@ -243,11 +229,11 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
     let mut command = format!(
         "raygait track synth --skeleton {} --theta-max {} --nc {} --ns {} --delta {} --phase {} --period {} --stations {} --frames {} --cycles {} --noise {} --seed {}",
         a.input.skeleton.display(),
-        a.theta_max,
-        a.nc,
-        a.ns,
-        a.delta,
-        a.phase,
+        a.gait.theta_max,
+        a.gait.nc,
+        a.gait.ns,
+        a.gait.delta,
+        a.gait.phase,
         a.period,
         list(&stations),
         a.frames,
@@ -278,11 +264,11 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
             skel.radials(),
             skel.max_segments(),
             skel.chord(),
-            a.theta_max,
-            a.nc,
-            a.ns,
-            a.delta,
-            a.phase,
+            a.gait.theta_max,
+            a.gait.nc,
+            a.gait.ns,
+            a.gait.delta,
+            a.gait.phase,
             a.period
         ),
         format!(
