@@ -1,9 +1,10 @@
 //! `raygait envelope`: sweeps, `envelope merge` and `envelope query`.
 
+use super::hydro::FlowArgs;
 use super::progress::with_bar;
 use clap::{Args, Subcommand};
 use raygait::analysis::envelope::{Demand, Envelope, EnvelopeSetup, Shard, Study};
-use raygait::analysis::maxamp::{Param, Target};
+use raygait::analysis::maxamp::{Objective, Param, Target};
 use raygait::model::gait::GaitDeg;
 use raygait::studies::envelope;
 use std::path::PathBuf;
@@ -52,6 +53,13 @@ struct SweepArgs {
     /// `tip` or `station:C`.
     #[arg(long, default_value = "tip")]
     target: String,
+    /// What each cell maximizes within the limits: `amplitude` (at the
+    /// target), or, from the first-order hydro estimate (needs --speed and
+    /// --frequency), `thrust`, `efficiency` or `thrust-per-power`.
+    #[arg(long, default_value = "amplitude")]
+    objective: String,
+    #[command(flatten)]
+    flow: FlowArgs,
     /// A gait (a `raygait fit --json` output, or JSON/TOML with the gait
     /// keys) whose inputs that are not axes are kept in every cell: its Nc
     /// or Ns, its phase, and, unless delta is an axis, its up:down flap
@@ -126,8 +134,13 @@ struct QueryArgs {
     theta_max: Option<f64>,
     /// A required amplitude (mm): checked at the point, or, without a point,
     /// the region that reaches it.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, conflicts_with = "value", allow_hyphen_values = true)]
     amplitude: Option<f64>,
+    /// A required value of the envelope's objective, in its unit (thrust N,
+    /// efficiency, thrust per power N/W; mm for the amplitude): checked at
+    /// the point, or, without a point, the region that reaches it.
+    #[arg(long, conflicts_with = "theta_max", allow_hyphen_values = true)]
+    value: Option<f64>,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -157,6 +170,8 @@ fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
     setup.max_rest_z = a.max_rest_z;
     setup.level = a.level;
     setup.target = Target::parse(&a.target)?;
+    setup.objective = Objective::parse(&a.objective)?;
+    setup.flow = a.flow.flow();
     setup.x = a.x;
     setup.y = a.y;
     setup.fix = spec.fix;
@@ -219,23 +234,41 @@ fn gait_fix(g: &GaitDeg, x: &str, y: &str) -> anyhow::Result<(String, Option<f64
     Ok((fix.join(","), ratio))
 }
 
-/// The cell with the largest amplitude, in words.
+/// The cell with the best value of the objective (the largest amplitude
+/// by default), in words.
 fn best_line(env: &Envelope) -> String {
     let c = &env.config;
+    let hydro = c.objective.is_hydro();
     let best = env
         .cells
         .iter()
-        .filter_map(|cell| cell.max_amplitude_mm.map(|a| (a, cell)))
+        .filter_map(|cell| {
+            let (v, t) = if hydro {
+                (cell.best_value?, cell.theta_at_best_deg?)
+            } else {
+                (cell.max_amplitude_mm?, cell.theta_at_max_amplitude_deg?)
+            };
+            Some((v, t, cell))
+        })
         .max_by(|a, b| a.0.total_cmp(&b.0));
+    let what = if hydro {
+        format!("best {}", c.objective.name())
+    } else {
+        "largest amplitude".to_string()
+    };
+    let (digits, unit) = if hydro {
+        (4, c.objective.unit())
+    } else {
+        (2, "mm")
+    };
     match best {
-        Some((a, cell)) => format!(
-            "largest amplitude {:.2} mm at {} = {}, {} = {} (theta_max {:.4} deg, binding {})",
-            a,
+        Some((v, t, cell)) => format!(
+            "{what} {} at {} = {}, {} = {} (theta_max {t:.4} deg, binding {})",
+            format!("{v:.digits$} {unit}").trim_end(),
             c.x.param.name(),
             cell.x,
             c.y.param.name(),
             cell.y,
-            cell.theta_at_max_amplitude_deg.unwrap_or(f64::NAN),
             cell.binding_region.as_deref().unwrap_or("none")
         ),
         None => "no cell has a feasible gait".into(),
@@ -279,10 +312,11 @@ fn query(a: QueryArgs) -> anyhow::Result<ExitCode> {
     }
     let value = |p: Param| given.iter().find(|g| g.0 == p).and_then(|g| g.1);
     let (xv, yv) = (value(c.x.param), value(c.y.param));
-    let demand = match (a.theta_max, a.amplitude) {
-        (Some(t), _) => Some(Demand::ThetaMax(t)),
-        (None, Some(m)) => Some(Demand::Amplitude(m)),
-        (None, None) => None,
+    let demand = match (a.theta_max, a.amplitude, a.value) {
+        (Some(t), _, _) => Some(Demand::ThetaMax(t)),
+        (None, Some(m), _) => Some(Demand::Amplitude(m)),
+        (None, None, Some(v)) => Some(Demand::Value(v)),
+        (None, None, None) => None,
     };
     match (xv, yv) {
         (Some(x), Some(y)) => {
@@ -296,7 +330,7 @@ fn query(a: QueryArgs) -> anyhow::Result<ExitCode> {
         (None, None) => {
             let Some(d) = demand else {
                 anyhow::bail!(
-                    "give a point (--{} and --{}) or a demand (--amplitude MM or --theta-max DEG)",
+                    "give a point (--{} and --{}) or a demand (--amplitude MM, --theta-max DEG or --value V)",
                     c.x.param.name(),
                     c.y.param.name()
                 );

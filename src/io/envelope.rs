@@ -185,6 +185,7 @@ impl Envelope {
                     format!("cell {}: a value is negative or not finite", cell.k),
                 ));
             }
+            self.check_best(cell, file)?;
         }
         if let Some(k) = expect.next() {
             return Err(env_error(
@@ -199,14 +200,52 @@ impl Envelope {
         Ok(())
     }
 
+    /// A cell's best value of a hydro objective: only in an envelope of
+    /// one, only for a solved cell, with its theta_max, finite.
+    fn check_best(&self, cell: &Cell, file: &Path) -> Result<()> {
+        let objective = self.config.objective;
+        let bad = |why: &str| Err(env_error(file, None, format!("cell {}: {why}", cell.k)));
+        let best = [cell.best_value, cell.theta_at_best_deg];
+        if !objective.is_hydro() && best.iter().any(Option::is_some) {
+            return bad("`best_value` belongs to envelopes of a hydro objective; this one's is the amplitude");
+        }
+        if cell.best_value.is_some() != cell.theta_at_best_deg.is_some() {
+            return bad("`best_value` and `theta_at_best_deg` come together");
+        }
+        if cell.best_value.is_some() && cell.status != Status::Solved {
+            return bad("a best value is given only when the status is solved");
+        }
+        if best.iter().flatten().any(|v| !v.is_finite()) {
+            return bad("the best value is not finite");
+        }
+        if objective.is_hydro() && self.config.flow.is_none() {
+            return Err(env_error(
+                file,
+                None,
+                format!("the objective `{objective}` needs `config.flow`"),
+            ));
+        }
+        Ok(())
+    }
+
     /// The grid as CSV: `X,Y,theta_max_deg,amplitude_mm,amplitude_per_chord,
     /// max_amplitude_mm,theta_at_max_amplitude_deg,limit,binding_region,
     /// binding_radial,binding_joint,status` (X, Y named after the axes; an
-    /// empty field where a cell has no value).
+    /// empty field where a cell has no value). An envelope of a hydro
+    /// objective adds its best value (named by [`Objective::key`], e.g.
+    /// `thrust_n`) and `theta_at_best_deg`.
+    ///
+    /// [`Objective::key`]: crate::analysis::maxamp::Objective::key
     pub fn to_csv(&self) -> String {
         let c = &self.config;
+        let hydro = c.objective.is_hydro();
+        let best_head = if hydro {
+            format!(",{},theta_at_best_deg", c.objective.key())
+        } else {
+            String::new()
+        };
         let mut out = format!(
-            "{},{},theta_max_deg,amplitude_mm,amplitude_per_chord,max_amplitude_mm,theta_at_max_amplitude_deg,limit,binding_region,binding_radial,binding_joint,status\n",
+            "{},{},theta_max_deg,amplitude_mm,amplitude_per_chord,max_amplitude_mm,theta_at_max_amplitude_deg,limit,binding_region,binding_radial,binding_joint,status{best_head}\n",
             c.x.param.name(),
             c.y.param.name()
         );
@@ -218,9 +257,14 @@ impl Envelope {
                 Some(CellLimit::Infeasible) => "infeasible",
                 None => "",
             };
+            let best = if hydro {
+                format!(",{},{}", opt(cell.best_value), opt(cell.theta_at_best_deg))
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{}{best}",
                 cell.x,
                 cell.y,
                 opt(cell.theta_max_deg),

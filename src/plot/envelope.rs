@@ -15,11 +15,14 @@
 //!
 //! Axes: the two swept gait parameters (Nc, Ns: waves; δ, θmax: degrees);
 //! colour bars: θmax (deg) on the left panel, the peak-to-peak amplitude
-//! at the target (mm) on the right.
+//! at the target (mm) on the right, or, for an envelope of a hydro
+//! objective, that objective's best value (mean thrust N, Froude
+//! efficiency, or thrust per input power N/W) at the flow the title gives.
 
 use crate::analysis::envelope::{table1, Envelope, EnvelopeConfig};
+use crate::analysis::maxamp::Objective;
 use crate::analysis::maxamp::Param;
-use crate::plot::kit::{de, legend, viridis, ColorBar, Figure, FONT, LARGE};
+use crate::plot::kit::{de, legend, tick_label, viridis, Chart, ColorBar, Figure, FONT, LARGE};
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -142,11 +145,14 @@ pub fn marked(c: &EnvelopeConfig) -> Vec<&str> {
 const PENS: [(RGBColor, u32); 2] = [(BLACK, 5), (WHITE, 3)];
 
 impl Heatmap<'_> {
+    /// One panel: `grid` (`[j][i]`) as coloured blocks under `title`, the
+    /// contours and marks over it, and a colour bar labelled `unit` from 0
+    /// (or the smallest value, when negative) to the largest; `fine` tick
+    /// labels ([`tick_label`]) for values that are not mm or degrees.
     fn panel<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
-        title: &str,
-        unit: &str,
+        (title, unit, fine): (&str, &str, bool),
         grid: &[Vec<Option<f64>>],
     ) -> std::result::Result<(), String> {
         let c = &self.env.config;
@@ -164,6 +170,8 @@ impl Heatmap<'_> {
         let (y0, y1) = (ys[0] - hy, ys[ys.len() - 1] + hy);
         let vals: Vec<f64> = grid.iter().flatten().flatten().copied().collect();
         let vmax = vals.iter().copied().fold(0.0f64, f64::max).max(1e-9);
+        let vmin = vals.iter().copied().fold(0.0f64, f64::min);
+        let shade = |v: f64| viridis((v - vmin) / (vmax - vmin));
         let (plot, bar) = area.split_horizontally(area.dim_in_pixel().0 as i32 - 120);
         let mut chart = ChartBuilder::on(&plot)
             .caption(title, (FONT, LARGE.caption))
@@ -184,7 +192,7 @@ impl Heatmap<'_> {
         let mut blocks = Vec::new();
         for (j, &yv) in ys.iter().enumerate() {
             for (i, &xv) in xs.iter().enumerate() {
-                let colour = grid[j][i].map_or(NO_GAIT, |v| viridis(v / vmax));
+                let colour = grid[j][i].map_or(NO_GAIT, shade);
                 blocks.push(Rectangle::new(
                     [(xv - hx, yv - hy), (xv + hx, yv + hy)],
                     colour.filled(),
@@ -199,9 +207,43 @@ impl Heatmap<'_> {
                 .label("no feasible gait")
                 .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 18, y + 6)], NO_GAIT.filled()));
         }
+        self.contours(&mut chart, &xs, &ys)?;
+        self.marks(&mut chart, (x0, x1), (y0, y1))?;
+        legend(&mut chart, SeriesLabelPosition::UpperRight, LARGE)?;
+        let digits = if vmax >= 20.0 { 0 } else { 1 };
+        let range = (vmin, vmax);
+        let format = |v: f64| {
+            if fine {
+                tick_label(range, v)
+            } else {
+                format!("{v:.digits$}")
+            }
+        };
+        ColorBar {
+            range,
+            label: unit,
+            color: &shade,
+            format: &format,
+            margins: (46, 60),
+            pad_right: 0,
+            mark: None,
+            sizes: LARGE,
+        }
+        .draw(&bar)
+    }
+
+    /// The feasible boundary at the contour level, and the dashed line
+    /// where theta_max reaches its upper bound.
+    fn contours<'a, DB: DrawingBackend + 'a>(
+        &self,
+        chart: &mut Chart<'a, DB>,
+        xs: &[f64],
+        ys: &[f64],
+    ) -> std::result::Result<(), String> {
+        let c = &self.env.config;
         let theta = self.env.theta_grid();
         let level = c.contour_theta_max_deg;
-        let segs = contour(&theta, &xs, &ys, level);
+        let segs = contour(&theta, xs, ys, level);
         for (i, (pen, w)) in PENS.into_iter().enumerate() {
             let drawn = chart
                 .draw_series(
@@ -229,27 +271,39 @@ impl Heatmap<'_> {
                     .collect()
             })
             .collect();
-        let top_segs = contour(&at_top, &xs, &ys, 0.5);
-        if !top_segs.is_empty() {
-            for (i, (pen, w)) in PENS.into_iter().enumerate() {
-                let drawn = chart
-                    .draw_series(top_segs.iter().map(|s| {
-                        DashedPathElement::new(vec![s[0], s[1]], 6, 4, pen.stroke_width(w - 1))
-                    }))
-                    .map_err(de)?;
-                if i == 0 {
-                    drawn
-                        .label(format!("θmax reaches its bound {top}°"))
-                        .legend(|(x, y)| {
-                            let line = || vec![(0, 0), (18, 0)];
-                            let dash = |(pen, w): (RGBColor, u32)| {
-                                DashedPathElement::new(line(), 5, 3, pen.stroke_width(w - 1))
-                            };
-                            EmptyElement::at((x, y)) + dash(PENS[0]) + dash(PENS[1])
-                        });
-                }
+        let top_segs = contour(&at_top, xs, ys, 0.5);
+        if top_segs.is_empty() {
+            return Ok(());
+        }
+        for (i, (pen, w)) in PENS.into_iter().enumerate() {
+            let drawn = chart
+                .draw_series(top_segs.iter().map(|s| {
+                    DashedPathElement::new(vec![s[0], s[1]], 6, 4, pen.stroke_width(w - 1))
+                }))
+                .map_err(de)?;
+            if i == 0 {
+                drawn
+                    .label(format!("θmax reaches its bound {top}°"))
+                    .legend(|(x, y)| {
+                        let line = || vec![(0, 0), (18, 0)];
+                        let dash = |(pen, w): (RGBColor, u32)| {
+                            DashedPathElement::new(line(), 5, 3, pen.stroke_width(w - 1))
+                        };
+                        EmptyElement::at((x, y)) + dash(PENS[0]) + dash(PENS[1])
+                    });
             }
         }
+        Ok(())
+    }
+
+    /// The marked species' Table 1 gaits within the axes' ranges.
+    fn marks<'a, DB: DrawingBackend + 'a>(
+        &self,
+        chart: &mut Chart<'a, DB>,
+        (x0, x1): (f64, f64),
+        (y0, y1): (f64, f64),
+    ) -> std::result::Result<(), String> {
+        let c = &self.env.config;
         for name in marked(c) {
             let (Some(mx), Some(my)) =
                 (table1_coord(c.x.param, name), table1_coord(c.y.param, name))
@@ -271,19 +325,7 @@ impl Heatmap<'_> {
                 .label(format!("{name} Table 1 gait (θmax {g}°)"))
                 .legend(move |(x, y)| Cross::new((x + 9, y), 6, colour.stroke_width(3)));
         }
-        legend(&mut chart, SeriesLabelPosition::UpperRight, LARGE)?;
-        let digits = if vmax >= 20.0 { 0 } else { 1 };
-        ColorBar {
-            range: (0.0, vmax),
-            label: unit,
-            color: &|v| viridis(v / vmax),
-            format: &|v| format!("{v:.digits$}"),
-            margins: (46, 60),
-            pad_right: 0,
-            mark: None,
-            sizes: LARGE,
-        }
-        .draw(&bar)
+        Ok(())
     }
 }
 
@@ -310,8 +352,11 @@ impl Figure for Heatmap<'_> {
         } else {
             format!("{} — ", c.species)
         };
+        let flow = c.flow.map_or(String::new(), |f| {
+            format!(", U = {} m/s, f = {} Hz", f.speed, f.frequency)
+        });
         let title = format!(
-            "{species}level k = {}, target {}, {}{}",
+            "{species}level k = {}, target {}, {}{}{flow}",
             c.level,
             c.target,
             delta,
@@ -325,16 +370,29 @@ impl Figure for Heatmap<'_> {
         let panels = root.split_evenly((1, 2));
         self.panel(
             &panels[0],
-            "Largest feasible θmax",
-            "θmax (deg)",
+            ("Largest feasible θmax", "θmax (deg)", false),
             &self.env.theta_grid(),
         )?;
-        self.panel(
-            &panels[1],
+        self.panel(&panels[1], objective_panel(c), &self.env.objective_grid())?;
+        Ok(())
+    }
+}
+
+/// The right panel's title, colour-bar label and tick style: the largest
+/// amplitude, or the best value of a hydro objective.
+fn objective_panel(c: &EnvelopeConfig) -> (&'static str, &'static str, bool) {
+    match c.objective {
+        Objective::Amplitude => (
             "Largest amplitude at the target",
             "peak-to-peak (mm)",
-            &self.env.amplitude_grid(),
-        )?;
-        Ok(())
+            false,
+        ),
+        Objective::Thrust => ("Largest mean thrust", "mean thrust (N)", true),
+        Objective::Efficiency => ("Best Froude efficiency", "Froude efficiency", true),
+        Objective::ThrustPerPower => (
+            "Best thrust per input power",
+            "thrust per input power (N/W)",
+            true,
+        ),
     }
 }

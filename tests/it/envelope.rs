@@ -309,8 +309,10 @@ fn envelope_refuses_a_damaged_or_foreign_checkpoint() {
     let ckpt = dir.join("envelope.ckpt");
     let header = format!("raygait-envelope-checkpoint 1 {fp} 6 whole");
     let sum = |s: &str| format!("{:016x}", raygait::io::fnv1a64(s.as_bytes()));
+    let model = study.model().unwrap();
+    let mut goal = study.goal(&model).unwrap();
     let cell = study
-        .cell(&study.model().unwrap(), &mut study.workspace().unwrap(), 2)
+        .cell(&mut goal, &mut study.workspace().unwrap(), 2)
         .unwrap();
     let body = serde_json::to_string(&cell).unwrap();
     // A complete record whose checksum does not match.

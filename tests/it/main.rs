@@ -8,6 +8,7 @@ mod deprecated;
 mod docs;
 mod domain;
 mod envelope;
+mod envelope_objective;
 mod feasibility;
 mod fit;
 mod hydro;

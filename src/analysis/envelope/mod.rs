@@ -8,6 +8,15 @@
 //! binding region. A cell is the same computation as `maxamp` with only
 //! theta_max free at the cell's inputs.
 //!
+//! Objectives (issue 17 section 3). With a hydro objective (mean thrust,
+//! Froude efficiency or thrust per input power at a given flow; see
+//! [`crate::analysis::maxamp::Objective`]) a cell also holds the best value
+//! of that objective over its feasible theta_max interval, found as
+//! `maxamp --objective` finds it with only theta_max free
+//! ([`best_on_interval`]: a scan and a golden-section refinement, every
+//! candidate within every strain limit). The amplitude objective is the
+//! default, and its files are those written before objectives existed.
+//!
 //! Cells are deterministic and their values are stored exactly (shortest
 //! round-trip decimals), so a resumed or sharded run writes the same bytes
 //! as a whole one. This module is the computation over a loaded skeleton
@@ -20,8 +29,10 @@ mod query;
 
 pub use query::{Demand, ForwardAnswer, InverseAnswer, Stretch};
 
+use crate::analysis::hydro::FlowConditions;
 use crate::analysis::maxamp::{
-    largest_theta, LinkRef, MaxAmpSettings, Model, Param, SpaceSpec, Status, Target, ThetaLimit,
+    best_on_interval, largest_theta, Goal, LinkRef, MaxAmpSettings, Model, Objective, Param,
+    SpaceSpec, Status, Target, ThetaLimit,
 };
 use crate::error::{Error, Result};
 use crate::model::gait::{GaitDeg, ATLANTIC_TABLE1, COWNOSE_TABLE1};
@@ -181,6 +192,13 @@ pub struct EnvelopeSetup {
     /// Output folder (problem files).
     #[serde(default)]
     pub output_dir: Option<PathBuf>,
+    /// What each cell maximizes (default the amplitude).
+    #[serde(default)]
+    pub objective: Objective,
+    /// The flow of a hydro objective (`[flow]`: `speed` m/s, `frequency`
+    /// Hz, `density` kg/m^3).
+    #[serde(default)]
+    pub flow: Option<FlowConditions>,
 }
 
 fn default_target() -> Target {
@@ -223,6 +241,8 @@ impl EnvelopeSetup {
             scan_step_deg: default_scan(),
             theta_tol_deg: default_tol(),
             output_dir: None,
+            objective: Objective::Amplitude,
+            flow: None,
         }
     }
 }
@@ -269,6 +289,13 @@ pub struct EnvelopeConfig {
     pub marks: Vec<String>,
     /// theta_max (deg) of the feasible-boundary contour.
     pub contour_theta_max_deg: f64,
+    /// What each cell maximizes; absent (the amplitude) in files written
+    /// before objectives existed, and for the amplitude still.
+    #[serde(default, skip_serializing_if = "Objective::is_amplitude")]
+    pub objective: Objective,
+    /// The flow of a hydro objective; absent for the amplitude.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow: Option<FlowConditions>,
 }
 
 impl EnvelopeConfig {
@@ -357,6 +384,15 @@ pub struct Cell {
     pub max_amplitude_mm: Option<f64>,
     /// theta_max giving it (deg).
     pub theta_at_max_amplitude_deg: Option<f64>,
+    /// The best value of a hydro objective for theta_max up to
+    /// `theta_max_deg` (its unit: [`Objective::unit`]); absent for the
+    /// amplitude (whose best is `max_amplitude_mm`), and where no feasible
+    /// gait has a defined value.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub best_value: Option<f64>,
+    /// theta_max giving `best_value` (deg).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta_at_best_deg: Option<f64>,
     /// What limits theta_max; `null` when the search failed (see `status`).
     pub limit: Option<CellLimit>,
     /// Region of the binding (or, when infeasible, the worst) link.
@@ -476,8 +512,11 @@ impl Study {
             free: Vec::new(),
             delta_ratio: setup.delta_ratio,
         };
-        let space = spec.space()?;
+        let mut space = spec.space()?;
         let t = Param::ThetaMax.index();
+        // Only theta_max is searched; an input neither an axis nor fixed
+        // is at its value (0), as `fixed` records it, not at a bound.
+        space.free = std::array::from_fn(|i| i == t);
         let mut fixed = BTreeMap::new();
         for p in [Param::Nc, Param::Ns, Param::Delta] {
             let axis = p == x.param || p == y.param;
@@ -527,9 +566,13 @@ impl Study {
             chord_mm: skel.chord(),
             marks,
             contour_theta_max_deg: contour,
+            objective: setup.objective,
+            flow: setup.flow.filter(|_| setup.objective.is_hydro()),
         };
-        // Resolves the target now, so a bad station is refused before work.
-        Model::new(&skel, &limits, setup.target)?;
+        // Resolves the target and the objective's flow now, so a bad
+        // station or flow is refused before work.
+        let model = Model::new(&skel, &limits, setup.target)?;
+        Goal::new(&model, config.objective, config.flow, settings.steps)?;
         Ok(Study {
             config,
             skel,
@@ -551,8 +594,27 @@ impl Study {
         Workspace::uniform(&self.skel, self.settings.steps, EvalOptions::default())
     }
 
-    /// Solves cell `k` (< cells).
-    pub fn cell(&self, model: &Model, ws: &mut Workspace, k: usize) -> Result<Cell> {
+    /// The objective of every cell, on `model` (from [`Study::model`]).
+    pub fn goal<'m>(&self, model: &'m Model<'m>) -> Result<Goal<'m>> {
+        let c = &self.config;
+        Goal::new(model, c.objective, c.flow, self.settings.steps)
+    }
+
+    /// The space of one cell: theta_max free within its bounds, the axes'
+    /// inputs at cell `k`'s values and the rest fixed (library units).
+    pub fn cell_space(&self, k: usize) -> crate::analysis::maxamp::GaitSpace {
+        let c = &self.config;
+        let (i, j) = c.ij(k);
+        let mut space = self.space;
+        for (axis, v) in [(&c.x, c.x.value(i)), (&c.y, c.y.value(j))] {
+            space.value[axis.param.index()] = axis.param.to_internal(v);
+        }
+        space
+    }
+
+    /// Solves cell `k` (< cells) for `goal` (from [`Study::goal`]).
+    pub fn cell(&self, goal: &mut Goal, ws: &mut Workspace, k: usize) -> Result<Cell> {
+        let model = goal.model();
         let c = &self.config;
         let (i, j) = c.ij(k);
         let (xv, yv) = (c.x.value(i), c.y.value(j));
@@ -571,6 +633,14 @@ impl Study {
         };
         let deg = |v: f64| ok.then(|| v.to_degrees());
         let mm = |v: f64| ok.then_some(v);
+        let mut evaluations = ts.evaluations;
+        let mut best = None;
+        if ok && goal.objective().is_hydro() {
+            let within = (lo, ts.theta_max);
+            let (bt, v, n) = best_on_interval(goal, ws, &self.space, &x, within, &self.settings)?;
+            evaluations += n;
+            best = v.is_finite().then_some((v, bt.to_degrees()));
+        }
         Ok(Cell {
             k,
             x: xv,
@@ -579,11 +649,13 @@ impl Study {
             amplitude_mm: mm(ts.amplitude),
             max_amplitude_mm: mm(ts.best_amplitude),
             theta_at_max_amplitude_deg: deg(ts.best_theta),
+            best_value: best.map(|b| b.0),
+            theta_at_best_deg: best.map(|b| b.1),
             limit,
             binding_region: link.map(|l| model.region_name(l).to_string()),
             binding_link: link.map(|l| model.link_ref(l)),
             status: ts.status,
-            evaluations: ts.evaluations,
+            evaluations,
         })
     }
 
@@ -627,6 +699,7 @@ impl Study {
         crate::model::limits::check_count("threads", threads, crate::model::limits::MAX_THREADS)?;
         let model = self.model()?;
         self.workspace()?;
+        self.goal(&model)?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -634,12 +707,12 @@ impl Study {
         pool.install(|| {
             todo.par_iter()
                 .map_init(
-                    || self.workspace().ok(),
-                    |ws, &k| {
-                        let ws = ws
+                    || self.workspace().ok().zip(self.goal(&model).ok()),
+                    |scratch, &k| {
+                        let (ws, goal) = scratch
                             .as_mut()
                             .ok_or_else(|| Error::setting("workspace", "could not be built"))?;
-                        let cell = self.cell(&model, ws, k)?;
+                        let cell = self.cell(goal, ws, k)?;
                         done(&cell)?;
                         Ok(cell)
                     },
@@ -688,5 +761,50 @@ impl Envelope {
     /// Largest amplitude (mm) per cell, `[j][i]`.
     pub fn amplitude_grid(&self) -> Vec<Vec<Option<f64>>> {
         self.grid(|c| c.max_amplitude_mm)
+    }
+
+    /// Best value of the envelope's objective per cell, `[j][i]`: the
+    /// amplitude grid for the amplitude.
+    pub fn objective_grid(&self) -> Vec<Vec<Option<f64>>> {
+        if self.config.objective.is_hydro() {
+            self.grid(|c| c.best_value)
+        } else {
+            self.amplitude_grid()
+        }
+    }
+
+    /// The gaits of the solved cells at their best value (the objective's,
+    /// or the largest amplitude's), degrees at the edge as
+    /// [`crate::model::gait::GaitDeg`].
+    pub fn best_gaits(&self) -> Vec<GaitDeg> {
+        let c = &self.config;
+        let value = |p: Param, cell: &Cell, theta: f64| {
+            if p == c.x.param {
+                cell.x
+            } else if p == c.y.param {
+                cell.y
+            } else if p == Param::Delta && c.delta_ratio.is_some() {
+                c.delta_ratio.unwrap_or(0.0) * theta
+            } else {
+                c.fixed.get(p.name()).copied().unwrap_or(0.0)
+            }
+        };
+        self.cells
+            .iter()
+            .filter_map(|cell| {
+                let theta = if c.objective.is_hydro() {
+                    cell.theta_at_best_deg
+                } else {
+                    cell.theta_at_max_amplitude_deg
+                }?;
+                Some(GaitDeg {
+                    theta_max_deg: theta,
+                    nc: value(Param::Nc, cell, theta),
+                    ns: value(Param::Ns, cell, theta),
+                    delta_deg: value(Param::Delta, cell, theta),
+                    phase: c.fixed.get("phase").copied().unwrap_or(0.0),
+                })
+            })
+            .collect()
     }
 }

@@ -2,8 +2,12 @@
 //! (bilinear interpolation of the largest theta_max and amplitude at a
 //! gait, and whether a demanded gait is feasible) and
 //! [`Envelope::inverse`] (where on the grid a demand is reachable).
+//! An envelope of a hydro objective answers in that objective too: its
+//! best value, interpolated the same way, and demands of it
+//! ([`Demand::Value`]).
 
 use super::{Axis, Envelope};
+use crate::analysis::maxamp::Objective;
 use crate::error::{Error, Result};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -30,6 +34,9 @@ pub enum Demand {
     ThetaMax(f64),
     /// Amplitude at the target (mm).
     Amplitude(f64),
+    /// A value of the envelope's objective, in its unit (the amplitude in
+    /// mm for an amplitude envelope).
+    Value(f64),
 }
 
 impl Demand {
@@ -38,6 +45,7 @@ impl Demand {
         let (item, v) = match self {
             Demand::ThetaMax(t) => ("theta_max", t),
             Demand::Amplitude(a) => ("amplitude", a),
+            Demand::Value(v) => ("value", v),
         };
         if !v.is_finite() {
             return Err(Error::setting(
@@ -71,9 +79,19 @@ pub struct ForwardAnswer {
     /// feasible; `null` when no feasible gait is near).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub margin: Option<Option<f64>>,
-    /// `deg` or `mm`.
+    /// `deg` or `mm`, or the objective's unit.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub margin_unit: Option<String>,
+    /// The objective of a hydro envelope (absent for the amplitude).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub objective: Option<Objective>,
+    /// Its best value there, interpolated (`null` when a neighbouring cell
+    /// has none), in `best_unit`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub best_value: Option<Option<f64>>,
+    /// The objective's unit (`N`, `N/W`; empty for the efficiency).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub best_unit: Option<String>,
 }
 
 impl ForwardAnswer {
@@ -154,6 +172,8 @@ impl Envelope {
         let (fi, fj) = (Envelope::frac(&c.x, x)?, Envelope::frac(&c.y, y)?);
         let theta = bilinear(&self.theta_grid(), fi, fj);
         let amp = bilinear(&self.amplitude_grid(), fi, fj);
+        let hydro = c.objective.is_hydro();
+        let best = hydro.then(|| bilinear(&self.objective_grid(), fi, fj));
         let (feasible, margin, unit) = match demand {
             None => (None, None, None),
             Some(Demand::ThetaMax(t)) => {
@@ -172,6 +192,14 @@ impl Envelope {
                     Some("mm".to_string()),
                 )
             }
+            Some(Demand::Value(d)) => {
+                let m = best.unwrap_or(amp).map(|v| v - d);
+                (
+                    Some(m.is_some_and(|m| m >= 0.0)),
+                    Some(m),
+                    Some(c.objective.unit().to_string()),
+                )
+            }
         };
         Ok(ForwardAnswer {
             x: (c.x.param.name().into(), x),
@@ -182,6 +210,9 @@ impl Envelope {
             feasible,
             margin,
             margin_unit: unit,
+            objective: hydro.then_some(c.objective),
+            best_value: best,
+            best_unit: hydro.then(|| c.objective.unit().to_string()),
         })
     }
 }
@@ -202,7 +233,9 @@ pub struct Stretch {
 pub struct InverseAnswer {
     /// The x and y input names.
     pub axes: (String, String),
-    /// What is demanded: `amplitude_mm` or `theta_max_deg`.
+    /// What is demanded: `amplitude_mm`, `theta_max_deg`, or the key of a
+    /// hydro envelope's objective (`thrust_n`, `efficiency`,
+    /// `thrust_per_power_n_per_w`).
     pub demand: String,
     /// The demanded value.
     pub required: f64,
@@ -217,16 +250,52 @@ pub struct InverseAnswer {
 }
 
 impl Envelope {
-    /// The region of the grid where the largest amplitude (or theta_max)
-    /// reaches `demand`: per x column, the stretches of y, with ends
-    /// interpolated linearly between cells. Refuses a demand that is not
-    /// finite ([`Demand::check`]).
+    /// The region of the grid where the largest amplitude (or theta_max,
+    /// or the best value of the objective) reaches `demand`: per x column,
+    /// the stretches of y, with ends interpolated linearly between cells.
+    /// Refuses a demand that is not finite ([`Demand::check`]).
+    ///
+    /// ```
+    /// use raygait::analysis::envelope::{Demand, EnvelopeSetup, Envelope, Study};
+    /// use raygait::prelude::*;
+    /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    /// let mut setup = EnvelopeSetup::new(
+    ///     root.join("data/skeletons/cownose.csv"),
+    ///     root.join("data/regions/cownose.toml"),
+    /// );
+    /// setup.x = "nc:0:1:3".into();
+    /// setup.y = "ns:0:1:3".into();
+    /// setup.fix.insert("delta".into(), 0.5);
+    /// let study = Study::new(&setup, root)?;
+    /// let todo: Vec<usize> = (0..study.config.cells()).collect();
+    /// let cells = study.compute(&todo, 1, &|_| Ok(()))?;
+    /// let config = study.config.clone();
+    /// let env = Envelope {
+    ///     format: raygait::io::envelope::FORMAT.into(),
+    ///     version: raygait::io::envelope::VERSION,
+    ///     fingerprint: config.fingerprint(),
+    ///     config,
+    ///     shard: None,
+    ///     cells,
+    /// };
+    /// // Demanding the median of the cells' largest amplitudes: exactly
+    /// // the cells at or above it answer, and no cell under it.
+    /// let mut amps: Vec<f64> = env.cells.iter().filter_map(|c| c.max_amplitude_mm).collect();
+    /// amps.sort_by(f64::total_cmp);
+    /// let median = amps[amps.len() / 2];
+    /// let ans = env.inverse(Demand::Amplitude(median))?;
+    /// assert_eq!(ans.cells_reaching, amps.iter().filter(|&&a| a >= median).count());
+    /// assert!(ans.cells.iter().all(|&(_, _, a)| a >= median));
+    /// assert!(env.inverse(Demand::Amplitude(f64::NAN)).is_err());
+    /// # Ok::<(), raygait::Error>(())
+    /// ```
     pub fn inverse(&self, demand: Demand) -> Result<InverseAnswer> {
         let demand = demand.check()?;
         let c = &self.config;
         let (grid, name, req) = match demand {
             Demand::Amplitude(a) => (self.amplitude_grid(), "amplitude_mm", a),
             Demand::ThetaMax(t) => (self.theta_grid(), "theta_max_deg", t),
+            Demand::Value(v) => (self.objective_grid(), c.objective.key(), v),
         };
         let mut stretches = Vec::new();
         let mut cells = Vec::new();
@@ -303,6 +372,9 @@ impl ForwardAnswer {
             f(self.theta_max_deg, "deg"),
             f(self.amplitude_mm, "mm")
         );
+        if let (Some(o), Some(v)) = (self.objective, self.best_value) {
+            let _ = write!(out, "\n  best {}: {}", o.name(), f(v, o.unit()).trim_end());
+        }
         if let (Some(ok), Some(m)) = (self.feasible, self.margin) {
             let unit = self.margin_unit.as_deref().unwrap_or("");
             let _ = write!(

@@ -65,7 +65,7 @@ mod search;
 mod theta;
 
 pub use crate::analysis::space::{GaitSpace, Param, SpaceSpec};
-pub use objective::{Goal, HydroSummary, Objective};
+pub use objective::{best_on_interval, Goal, HydroSummary, Objective};
 pub use oracle::MaxampOracle;
 pub use report::{MaxAmpReport, BINDING_TOL};
 pub use search::{maximize, maximize_goal, COMPASS_TOL};

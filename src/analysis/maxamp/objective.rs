@@ -104,6 +104,22 @@ impl Objective {
         self != Objective::Amplitude
     }
 
+    /// Whether it is the amplitude (the default, which files leave out).
+    pub fn is_amplitude(&self) -> bool {
+        *self == Objective::Amplitude
+    }
+
+    /// The value's key in CSV headers and JSON, with its unit:
+    /// `amplitude_mm`, `thrust_n`, `efficiency`, `thrust_per_power_n_per_w`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Objective::Amplitude => "amplitude_mm",
+            Objective::Thrust => "thrust_n",
+            Objective::Efficiency => "efficiency",
+            Objective::ThrustPerPower => "thrust_per_power_n_per_w",
+        }
+    }
+
     /// The objective's value in a hydro estimate; `None` where it is
     /// undefined (no input power) or `self` is the amplitude.
     pub fn of_estimate(self, est: &HydroEstimate) -> Option<f64> {
@@ -349,8 +365,10 @@ impl bracket::Probe for Point {
 /// (rad) at the other inputs of `x`, with the theta_max giving it and the
 /// model evaluations used; `end` is the feasible end found by
 /// [`super::largest_theta`]. The value is -inf when no point is feasible
-/// and defined. `ws` is a plain workspace of the model's skeleton.
-pub(super) fn best_on_interval(
+/// and defined. `ws` is a plain workspace of the model's skeleton. This is
+/// the step of [`super::maximize_goal`] with theta_max free that an
+/// envelope cell of a hydro objective repeats.
+pub fn best_on_interval(
     goal: &mut Goal,
     ws: &mut Workspace,
     space: &GaitSpace,
