@@ -28,7 +28,8 @@ skeleton info
 track
 track synth
 track info
-hydro"
+hydro
+hydro pareto"
 echo "# Command reference"
 echo
 echo "Every command and its flags, exactly as \`raygait <command> --help\` prints"

@@ -1,5 +1,6 @@
 //! `raygait hydro`: the first-order thrust and power estimate of one gait
-//! (`raygait::analysis::hydro`, `docs/hydro.md`).
+//! (`raygait::analysis::hydro`, `docs/hydro.md`), and `hydro pareto`, the
+//! front of thrust against efficiency over the feasible gaits.
 
 use super::gait::GaitInput;
 use super::simulate::{load, SkeletonInput};
@@ -9,12 +10,36 @@ use raygait::analysis::hydro::{
 };
 use raygait::model::gait::{Gait, GaitDeg};
 use serde::Serialize;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct HydroArgs {
+    #[command(subcommand)]
+    cmd: Option<HydroCmd>,
     #[command(flatten)]
-    input: SkeletonInput,
+    one: OneGaitArgs,
+}
+
+#[derive(clap::Subcommand)]
+enum HydroCmd {
+    /// The Pareto front of mean thrust against Froude efficiency over the
+    /// gaits within every strain limit, at one speed and frequency: a
+    /// table (pareto.csv, pareto.json) and a figure (pareto.svg, .png).
+    Pareto(ParetoArgs),
+}
+
+/// The estimate of one gait.
+#[derive(clap::Args)]
+struct OneGaitArgs {
+    /// Joint table CSV (`radial,joint,x,y,z`, mm).
+    #[arg(long, required = true)]
+    skeleton: Option<PathBuf>,
+    /// Largest |rest z| (mm) flattened with a warning; larger is refused.
+    /// Default: 1% of the chord.
+    #[arg(long)]
+    max_rest_z: Option<f64>,
     #[command(flatten)]
     gait: GaitInput,
     #[command(flatten)]
@@ -82,10 +107,21 @@ struct HydroJson<'a> {
     estimate: &'a HydroEstimate,
 }
 
-/// Runs `hydro`.
+/// Runs `hydro` and `hydro pareto`.
 pub fn run(a: HydroArgs) -> anyhow::Result<ExitCode> {
+    match a.cmd {
+        Some(HydroCmd::Pareto(p)) => pareto(p),
+        None => one_gait(a.one),
+    }
+}
+
+fn one_gait(a: OneGaitArgs) -> anyhow::Result<ExitCode> {
     let gait_deg = a.gait.gait_deg()?;
-    let (skel, _) = load(&a.input)?;
+    let input = SkeletonInput {
+        skeleton: a.skeleton.context("--skeleton is required")?,
+        max_rest_z: a.max_rest_z,
+    };
+    let (skel, _) = load(&input)?;
     let settings = HydroSettings {
         strips: a.strips,
         steps: a.steps,
@@ -108,6 +144,100 @@ pub fn run(a: HydroArgs) -> anyhow::Result<ExitCode> {
         println!("{}", serde_json::to_string_pretty(&json)?);
     } else {
         println!("{}", est.human());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(clap::Args)]
+struct ParetoArgs {
+    #[command(flatten)]
+    input: SkeletonInput,
+    /// Region file of failure-strain limits.
+    #[arg(long)]
+    regions: PathBuf,
+    /// Level k: every link's peak strain must stay at most mean - k*SD of
+    /// its region.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    level: f64,
+    #[command(flatten)]
+    flow: FlowArgs,
+    /// Fixed inputs, e.g. `theta_max=1.45` (names and units as maxamp
+    /// --fix). Unless fixed or freed, delta is 0.
+    #[arg(long, allow_hyphen_values = true)]
+    fix: Option<String>,
+    /// Bounds of free inputs, e.g. `nc=0:1` (as maxamp --bounds).
+    #[arg(long, allow_hyphen_values = true)]
+    bounds: Option<String>,
+    /// Inputs to free beyond theta_max, nc, ns (e.g. `delta`).
+    #[arg(long, value_delimiter = ',')]
+    free: Vec<String>,
+    /// Tie delta to theta_max: delta = RATIO * theta_max.
+    #[arg(long, allow_hyphen_values = true)]
+    delta_ratio: Option<f64>,
+    /// Solves along the front (>= 2): the largest thrust, the best
+    /// efficiency, and efficiency at thrust floors evenly between them.
+    #[arg(long, default_value_t = 9)]
+    points: usize,
+    /// Samples per cycle.
+    #[arg(long, default_value_t = 100)]
+    steps: usize,
+    /// Output folder.
+    #[arg(long, default_value = "out/pareto")]
+    out: PathBuf,
+    /// Print one JSON object (what pareto.json holds) instead of the table.
+    #[arg(long)]
+    json: bool,
+}
+
+fn pareto(a: ParetoArgs) -> anyhow::Result<ExitCode> {
+    use raygait::analysis::maxamp::{pareto_front, MaxAmpSettings, Model, Target};
+    use raygait::model::regions::{Limits, RegionSet};
+    use raygait::studies::pareto;
+    let flow = a.flow.required()?;
+    let (skel, _) = load(&a.input)?;
+    let set = RegionSet::read(&a.regions)?;
+    let limits = Limits::new(&skel, &set, a.level)?;
+    let model = Model::new(&skel, &limits, Target::Tip)?;
+    let spec = super::space::space_spec(
+        a.fix.as_deref().unwrap_or(""),
+        a.bounds.as_deref().unwrap_or(""),
+        &a.free,
+        a.delta_ratio,
+    )?;
+    let settings = MaxAmpSettings {
+        steps: a.steps,
+        ..MaxAmpSettings::default()
+    };
+    let front = pareto_front(&model, &spec.space()?, flow, &settings, a.points)?;
+    let curled = front
+        .points
+        .iter()
+        .filter(|p| {
+            Gait::from(p.gait)
+                .domain_warning(skel.max_segments())
+                .is_some()
+        })
+        .count();
+    if curled > 0 {
+        eprintln!(
+            "warning: {curled} of the front's {} gaits curl the margin past 90 deg, where the model's shapes and strains are not physical",
+            front.points.len()
+        );
+    }
+    let report = pareto::report(&model, &limits, front, a.steps)?;
+    let subject = a
+        .input
+        .skeleton
+        .file_name()
+        .map_or("the skeleton".into(), |n| n.to_string_lossy().into_owned());
+    let written = pareto::write_outputs(&report, &subject, &a.out)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!("{}", report.human());
+    }
+    for p in &written {
+        super::wrote(p);
     }
     Ok(ExitCode::SUCCESS)
 }

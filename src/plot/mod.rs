@@ -12,6 +12,7 @@ pub mod deformed;
 pub mod envelope;
 pub mod fit;
 pub mod kit;
+pub mod pareto;
 pub mod rigidity;
 pub mod strainmap;
 pub mod studies;

@@ -12,6 +12,7 @@
 pub mod envelope;
 pub mod experiments;
 pub mod file;
+pub mod pareto;
 pub mod problem;
 pub mod swap;
 pub mod tensile;

@@ -548,7 +548,7 @@ fn documented_animal_runs_sit_in_the_cruising_strouhal_band() {
     let doc = std::fs::read_to_string(shipped("docs/hydro.md")).unwrap();
     let commands: Vec<&str> = doc
         .lines()
-        .filter(|l| l.starts_with("raygait hydro "))
+        .filter(|l| l.starts_with("raygait hydro ") && !l.starts_with("raygait hydro pareto"))
         .collect();
     assert_eq!(commands.len(), 2, "docs/hydro.md lists one run per species");
     for line in commands {

@@ -17,6 +17,7 @@ mod layers;
 mod maxamp;
 mod objective;
 mod oracle;
+mod pareto;
 mod pictures;
 mod plots;
 mod props;

@@ -60,6 +60,7 @@
 //! are the same constraints; only the value and gradient change.
 mod objective;
 mod oracle;
+mod pareto;
 mod report;
 mod search;
 mod theta;
@@ -67,6 +68,7 @@ mod theta;
 pub use crate::analysis::space::{GaitSpace, Param, SpaceSpec};
 pub use objective::{best_on_interval, Goal, HydroSummary, Objective};
 pub use oracle::MaxampOracle;
+pub use pareto::{pareto_front, ParetoFront, ParetoPoint, MAX_PARETO_POINTS};
 pub use report::{MaxAmpReport, BINDING_TOL};
 pub use search::{maximize, maximize_goal, COMPASS_TOL};
 pub use theta::{largest_theta, ThetaLimit, ThetaSolution};

@@ -151,11 +151,15 @@ impl TryFrom<String> for Objective {
     }
 }
 
-/// The estimate's scratch and flow of a hydro objective.
+/// The estimate's scratch and flow of a hydro objective, with its thrust
+/// floor (N) and the thrust and its gradient at the last
+/// [`Goal::value_gradient`].
 struct Hydro {
     flow: FlowConditions,
     plain: HydroWorkspace,
     grad: HydroWorkspace,
+    floor: Option<f64>,
+    last_thrust: Option<(f64, [f64; N_PARAMS])>,
 }
 
 /// An objective bound to a model: the one interface the search uses.
@@ -211,9 +215,55 @@ impl<'a> Goal<'a> {
         Ok(Goal {
             objective,
             model,
-            hydro: Some(Hydro { flow, plain, grad }),
+            hydro: Some(Hydro {
+                flow,
+                plain,
+                grad,
+                floor: None,
+                last_thrust: None,
+            }),
             scale: 1.0,
         })
+    }
+
+    /// The objective restricted to gaits whose mean thrust is at least
+    /// `floor_n` (N): the epsilon-constraint of a Pareto front
+    /// ([`super::pareto_front`]). Point checks ([`Goal::value`]) see no
+    /// value below the floor, so the 1-D solve and the compass search keep
+    /// to it; the SQP sees one more constraint, 1 - T/floor <= 0
+    /// ([`Goal::floor_row`]). Refuses the amplitude and a floor that is not
+    /// a positive number.
+    pub fn with_thrust_floor(mut self, floor_n: f64) -> Result<Goal<'a>> {
+        let Some(h) = &mut self.hydro else {
+            return Err(Error::setting(
+                "thrust floor",
+                "needs a hydro objective, not the amplitude",
+            ));
+        };
+        if !(floor_n.is_finite() && floor_n > 0.0) {
+            return Err(Error::setting(
+                "thrust floor",
+                format!("{floor_n} N: must be a positive number"),
+            ));
+        }
+        h.floor = Some(floor_n);
+        Ok(self)
+    }
+
+    /// Whether a thrust floor is set.
+    pub fn has_floor(&self) -> bool {
+        self.hydro.as_ref().is_some_and(|h| h.floor.is_some())
+    }
+
+    /// The floor's constraint at the point of the last
+    /// [`Goal::value_gradient`]: c = 1 - T/floor (<= 0 when met) and its
+    /// gradient with respect to the free unknowns `free` of `space`.
+    /// `None` without a floor or before a gradient.
+    pub fn floor_row(&self, space: &GaitSpace, free: &[Param]) -> Option<(f64, Vec<f64>)> {
+        let h = self.hydro.as_ref()?;
+        let (floor, (t, g)) = (h.floor?, h.last_thrust?);
+        let d = free.iter().map(|&p| -space.chain(p, &g) / floor).collect();
+        Some((1.0 - t / floor, d))
     }
 
     /// The model the objective is bound to.
@@ -247,13 +297,15 @@ impl<'a> Goal<'a> {
 
     /// The value at `gait`. `ws` holds the model's kinematics evaluated at
     /// `gait` (the amplitude reads it). `None` where the objective is
-    /// undefined (no input power) or not finite.
+    /// undefined (no input power), not finite, or the thrust is under the
+    /// floor ([`Goal::with_thrust_floor`]).
     pub fn value(&mut self, ws: &Workspace, gait: &Gait) -> Result<Option<f64>> {
         let v = match &mut self.hydro {
             None => Some(self.model.amplitude(ws).0),
             Some(h) => {
                 let est = estimate(self.model.skel, &mut h.plain, gait, &h.flow)?;
-                self.objective.of_estimate(&est)
+                let floor_met = h.floor.is_none_or(|f| est.thrust_n >= f);
+                self.objective.of_estimate(&est).filter(|_| floor_met)
             }
         };
         Ok(v.filter(|v| v.is_finite()))
@@ -276,6 +328,7 @@ impl<'a> Goal<'a> {
             return Err(Error::setting("objective", "the estimate gave no gradient"));
         };
         let (t, p) = (est.thrust_n, est.power_w);
+        h.last_thrust = Some((t, g.thrust_n));
         let out = match self.objective {
             Objective::Amplitude | Objective::Thrust => Some((t, g.thrust_n)),
             Objective::Efficiency => est.efficiency.zip(g.efficiency),

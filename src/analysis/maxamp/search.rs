@@ -41,7 +41,8 @@ impl Scaled<'_> {
 }
 
 /// The maximization as an [`SqpProblem`]: f = -(objective)/scale (the
-/// amplitude over the chord by default), c_l = eps_l/limit_l - 1.
+/// amplitude over the chord by default), c_l = eps_l/limit_l - 1, and with
+/// a thrust floor one more row, 1 - T/floor.
 struct AmpProblem<'m, 'g, 'w, 's> {
     model: &'m Model<'m>,
     goal: &'g mut Goal<'m>,
@@ -56,7 +57,7 @@ impl SqpProblem for AmpProblem<'_, '_, '_, '_> {
     }
 
     fn constraints(&self) -> usize {
-        self.model.skel.links().len()
+        self.model.skel.links().len() + usize::from(self.goal.has_floor())
     }
 
     fn eval(&mut self, y: &[f64], pt: &mut SqpPoint) -> bool {
@@ -89,6 +90,13 @@ impl SqpProblem for AmpProblem<'_, '_, '_, '_> {
             let ge = self.ws.peak_strain_gradient(l);
             for (j, &p) in self.scaled.free.iter().enumerate() {
                 pt.jac[l * n + j] = space.chain(p, &ge) * width[j] * inv;
+            }
+        }
+        if let Some((c, gc)) = self.goal.floor_row(space, free) {
+            let l = model.inv_limit.len();
+            pt.c[l] = c;
+            for j in 0..n {
+                pt.jac[l * n + j] = gc[j] * width[j];
             }
         }
         pt.f.is_finite()
