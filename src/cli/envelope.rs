@@ -193,6 +193,7 @@ fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
     for n in &outcome.notes {
         eprintln!("note: {n}");
     }
+    warn_curled(&outcome.envelope, study.skel.max_segments());
     let c = &outcome.envelope.config;
     println!(
         "envelope: {} x {} cells over {} x {}{}; {} computed, {} resumed from the checkpoint",
@@ -212,6 +213,19 @@ fn sweep(a: SweepArgs) -> anyhow::Result<ExitCode> {
         super::wrote(p);
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// One warning, with a count, when cells' best gaits curl the margin of
+/// the skeleton's `s` segments past 90 deg (the domain warning of
+/// `simulate`, `hydro`, `fit` and `maxamp`).
+fn warn_curled(env: &Envelope, s: usize) {
+    let n = env.curled_cells(s);
+    if n > 0 {
+        eprintln!(
+            "warning: in {n} of {} cells the best gait curls the margin past 90 deg (S = {s} segments x (theta_max + |delta|)); there the fin folds over itself and the model's shapes and strains are not physical",
+            env.cells.len()
+        );
+    }
 }
 
 /// `--fix` and `--delta-ratio` of `--gait`: the gait's inputs that are not

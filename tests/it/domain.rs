@@ -177,3 +177,87 @@ fn a_gait_that_folds_the_fin_over_itself_is_warned_about_and_a_physical_one_is_n
     assert_eq!(code, 0, "{out}{err}");
     assert!(err.contains("warning: the margin curls 104 deg"), "{err}");
 }
+
+#[test]
+fn envelope_and_maxamp_say_when_their_best_gait_curls_past_90_degrees() {
+    let (sk, rg) = (
+        crate::common::shipped("data/skeletons/cownose.csv"),
+        crate::common::shipped("data/regions/cownose.toml"),
+    );
+    let (sk, rg) = (sk.display().to_string(), rg.display().to_string());
+    let s = skeleton("cownose").max_segments() as f64;
+    // Low wave numbers and limits raised by two SDs (level -2) let
+    // theta_max grow until S*(theta_max + |delta|) passes 90 deg; the
+    // Table 1 wave numbers at level 0 keep it inside.
+    let dir = temp_dir("domain-envelope");
+    let out = dir.display().to_string();
+    let (code, _, err) = raygait(
+        &[
+            "envelope",
+            "--skeleton",
+            &sk,
+            "--regions",
+            &rg,
+            "--x",
+            "nc:0:0.2:2",
+            "--y",
+            "ns:0:0.2:2",
+            "--delta-ratio",
+            "0.3448",
+            "--level",
+            "-2",
+            "--out",
+            &out,
+        ],
+        None,
+    );
+    assert_eq!(code, 0, "{err}");
+    let env = raygait::analysis::envelope::Envelope::read(&dir.join("envelope.json")).unwrap();
+    let curled = env
+        .cells
+        .iter()
+        .filter(|c| {
+            let t = c.theta_at_max_amplitude_deg.unwrap();
+            s * (t + 0.3448 * t) > 90.0
+        })
+        .count();
+    assert!(curled > 0, "no cell curls");
+    assert_eq!(
+        err.matches("curls the margin past 90 deg").count(),
+        1,
+        "one warning: {err}"
+    );
+    assert!(err.contains(&format!("in {curled} of 4 cells")), "{err}");
+    let maxamp = |fix: &str, level: &str| {
+        let (code, out, err) = raygait(
+            &[
+                "maxamp",
+                "--skeleton",
+                &sk,
+                "--regions",
+                &rg,
+                "--fix",
+                fix,
+                "--delta-ratio",
+                "0.3448",
+                "--level",
+                level,
+                "--json",
+            ],
+            None,
+        );
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    let v = maxamp("nc=0,ns=0", "-2");
+    let t = v["theta_max_deg"].as_f64().unwrap();
+    assert!(s * 1.3448 * t > 90.0, "theta_max {t}");
+    assert!(
+        v["outside_domain"].as_str().unwrap().contains("90 deg"),
+        "{v}"
+    );
+    let v = maxamp("nc=0.2,ns=0.2", "0");
+    let t = v["theta_max_deg"].as_f64().unwrap();
+    assert!(s * 1.3448 * t < 90.0, "theta_max {t}");
+    assert!(v.get("outside_domain").is_none(), "{v}");
+}

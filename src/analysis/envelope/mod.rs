@@ -773,6 +773,20 @@ impl Envelope {
         }
     }
 
+    /// How many solved cells' best gaits ([`Envelope::best_gaits`]) curl
+    /// the margin of a radial of `s` segments past 90 deg, outside the
+    /// model's domain ([`crate::model::gait::Gait::margin_curl`]).
+    pub fn curled_cells(&self, s: usize) -> usize {
+        self.best_gaits()
+            .into_iter()
+            .filter(|g| {
+                crate::model::gait::Gait::from(*g)
+                    .domain_warning(s)
+                    .is_some()
+            })
+            .count()
+    }
+
     /// The gaits of the solved cells at their best value (the objective's,
     /// or the largest amplitude's), degrees at the edge as
     /// [`crate::model::gait::GaitDeg`].

@@ -57,6 +57,13 @@ pub struct MaxAmpReport {
     pub binding_bounds: Vec<String>,
     /// `solved`, `max_iterations`, `infeasible` or `numerical_error`.
     pub status: Status,
+    /// Present when the answer curls the margin past 90 deg (see
+    /// [`crate::model::gait::Gait::domain_warning`]): the search's best
+    /// within the limits is then outside the model's domain, where the fin
+    /// folds over itself, and is not a physical best gait. Bound theta_max
+    /// (and delta) below 90/S deg to keep the search inside.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outside_domain: Option<String>,
     /// The level k.
     pub level: f64,
     /// `tip` or `station:C`.
@@ -99,6 +106,7 @@ impl MaxAmpResult {
             worst_region: model.region_name(self.worst.0).to_string(),
             binding_bounds: self.binding_bounds.clone(),
             status: self.status,
+            outside_domain: g.domain_warning(model.skel.max_segments()),
             level: model.limits.level,
             target: model.target,
             free: self.free.clone(),
@@ -188,6 +196,12 @@ impl MaxAmpReport {
             self.evaluations,
             self.theta_tol_deg
         );
+        if let Some(w) = &self.outside_domain {
+            let _ = write!(
+                out,
+                "\nOUTSIDE THE MODEL'S DOMAIN: this is not a physical best gait: {w}"
+            );
+        }
         out
     }
 }
