@@ -167,6 +167,115 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// What the fill did, counted over the source radials.
+#[derive(Default)]
+struct Fill {
+    extended_radials: usize,
+    added_joints: usize,
+    beyond_target: Vec<usize>,
+    trimmed_radials: usize,
+    trimmed_joints: usize,
+    dropped_radials: Vec<usize>,
+}
+
+/// Step 1 for radial `r` of `source`: its joints (xy) extended to `poly`,
+/// or trimmed to it with `trim`; `None` when trimming drops it.
+fn fill_radial(
+    source: &Skeleton,
+    r: usize,
+    poly: &[Point2<f64>],
+    poly_uv: &[[f64; 2]],
+    settings: &TransplantSettings,
+    fill: &mut Fill,
+) -> Option<Vec<Point2<f64>>> {
+    let f = settings.min_segment_fraction;
+    let mut chain: Vec<Point2<f64>> = source
+        .radial_joints(r)
+        .iter()
+        .map(|p| Point2::new(p.x, p.y))
+        .collect();
+    let n = chain.len() - 1;
+    let tip = chain[n];
+    let d = (tip - chain[n - 1]).normalize();
+    let typical = median((1..=n).map(|s| source.segment(r, s).0).collect());
+    let inside = contains(poly_uv, [tip.x, tip.y]);
+    match (inside, ray_hit(poly, tip, d)) {
+        (true, Some(t_hit)) => {
+            let full = (t_hit / typical).floor();
+            let rest = t_hit - full * typical;
+            let mut m = full as usize;
+            if rest < f * typical {
+                if m == 0 {
+                    return Some(chain);
+                }
+                m -= 1;
+            }
+            chain.extend((1..=m).map(|i| tip + d * (typical * i as f64)));
+            chain.push(tip + d * t_hit);
+            fill.extended_radials += 1;
+            fill.added_joints += m + 1;
+        }
+        _ => {
+            fill.beyond_target.push(r);
+            if settings.trim {
+                let cut = match trim_chain(poly, poly_uv, &chain, f * typical) {
+                    Some(cut) => cut,
+                    None => {
+                        fill.dropped_radials.push(r);
+                        return None;
+                    }
+                };
+                fill.trimmed_joints += chain.len() - cut.len() + 1;
+                fill.trimmed_radials += 1;
+                chain = cut;
+            }
+        }
+    }
+    Some(chain)
+}
+
+/// Step 2: the indices of the `r_t` radials kept of `r_s >= r_t`, evenly
+/// spread, the first and last always kept.
+fn kept_indices(r_s: usize, r_t: usize) -> Vec<usize> {
+    if r_s == r_t {
+        (0..r_s).collect()
+    } else {
+        (0..r_t)
+            .map(|i| ((i * (r_s - 1)) as f64 / (r_t - 1) as f64).round() as usize)
+            .collect()
+    }
+}
+
+/// Step 3: `kept` scaled to `target`'s span and chord, y_min moved to the
+/// target's; also the x and y scales.
+fn scale_to_target(
+    kept: &[&Vec<Point2<f64>>],
+    target: &Skeleton,
+) -> Result<(Vec<Vec<Point3<f64>>>, f64, f64)> {
+    let (mut x_max, mut y_lo, mut y_hi) = (f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for p in kept.iter().flat_map(|c| c.iter()) {
+        x_max = x_max.max(p.x);
+        y_lo = y_lo.min(p.y);
+        y_hi = y_hi.max(p.y);
+    }
+    let (sx, sy) = (target.span() / x_max, target.chord() / (y_hi - y_lo));
+    if !(sx.is_finite() && sy.is_finite() && sx > 0.0 && sy > 0.0) {
+        return Err(Error::setting(
+            "transplant",
+            "the filled planform has no positive span or chord",
+        ));
+    }
+    let scaled = kept
+        .iter()
+        .map(|c| {
+            c.iter()
+                .map(|p| Point3::new(p.x * sx, target.y_min() + (p.y - y_lo) * sy, 0.0))
+                .collect()
+        })
+        .collect();
+    Ok((scaled, sx, sy))
+}
+
 /// Forces `source`'s internal joint arrangement into `target`'s planform
 /// (see the module doc). `label` names the result in errors.
 pub fn transplant(
@@ -195,60 +304,13 @@ pub fn transplant(
         .map(|p| Point2::new(c * p.x, source.y_min() + c * (p.y - target.y_min())))
         .collect();
     let poly_uv: Vec<[f64; 2]> = poly.iter().map(|p| [p.x, p.y]).collect();
-    let (mut extended_radials, mut added_joints, mut beyond_target) = (0, 0, Vec::new());
-    let (mut trimmed_radials, mut trimmed_joints, mut dropped_radials) = (0, 0, Vec::new());
-    let mut source_index = Vec::with_capacity(r_s);
-    let mut chains: Vec<Vec<Point2<f64>>> = Vec::with_capacity(r_s);
+    let mut fill = Fill::default();
+    let (mut source_index, mut chains) = (Vec::with_capacity(r_s), Vec::with_capacity(r_s));
     for r in 1..=r_s {
-        let mut chain: Vec<Point2<f64>> = source
-            .radial_joints(r)
-            .iter()
-            .map(|p| Point2::new(p.x, p.y))
-            .collect();
-        let n = chain.len() - 1;
-        let tip = chain[n];
-        let d = (tip - chain[n - 1]).normalize();
-        let typical = median((1..=n).map(|s| source.segment(r, s).0).collect());
-        let inside = contains(&poly_uv, [tip.x, tip.y]);
-        match (inside, ray_hit(&poly, tip, d)) {
-            (true, Some(t_hit)) => {
-                let full = (t_hit / typical).floor();
-                let rest = t_hit - full * typical;
-                let mut m = full as usize;
-                if rest < f * typical {
-                    if m == 0 {
-                        source_index.push(r);
-                        chains.push(chain);
-                        continue;
-                    }
-                    m -= 1;
-                }
-                for i in 1..=m {
-                    chain.push(tip + d * (typical * i as f64));
-                }
-                chain.push(tip + d * t_hit);
-                extended_radials += 1;
-                added_joints += m + 1;
-            }
-            _ => {
-                beyond_target.push(r);
-                if settings.trim {
-                    match trim_chain(&poly, &poly_uv, &chain, f * typical) {
-                        Some(cut) => {
-                            trimmed_joints += chain.len() - cut.len() + 1;
-                            trimmed_radials += 1;
-                            chain = cut;
-                        }
-                        None => {
-                            dropped_radials.push(r);
-                            continue;
-                        }
-                    }
-                }
-            }
+        if let Some(chain) = fill_radial(source, r, &poly, &poly_uv, settings, &mut fill) {
+            source_index.push(r);
+            chains.push(chain);
         }
-        source_index.push(r);
-        chains.push(chain);
     }
     let r_s = chains.len();
     if r_s < r_t {
@@ -257,39 +319,13 @@ pub fn transplant(
             format!("only {r_s} source radials lie inside the target planform and the target has {r_t}: radials are only removed, never added"),
         ));
     }
-    let keep: Vec<usize> = if r_s == r_t {
-        (0..r_s).collect()
-    } else {
-        (0..r_t)
-            .map(|i| ((i * (r_s - 1)) as f64 / (r_t - 1) as f64).round() as usize)
-            .collect()
-    };
+    let keep = kept_indices(r_s, r_t);
     let removed_radials: Vec<usize> = (0..r_s)
         .filter(|i| !keep.contains(i))
         .map(|i| source_index[i])
         .collect();
     let kept: Vec<&Vec<Point2<f64>>> = keep.iter().map(|&i| &chains[i]).collect();
-    let (mut x_max, mut y_lo, mut y_hi) = (f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for p in kept.iter().flat_map(|c| c.iter()) {
-        x_max = x_max.max(p.x);
-        y_lo = y_lo.min(p.y);
-        y_hi = y_hi.max(p.y);
-    }
-    let (sx, sy) = (target.span() / x_max, target.chord() / (y_hi - y_lo));
-    if !(sx.is_finite() && sy.is_finite() && sx > 0.0 && sy > 0.0) {
-        return Err(Error::setting(
-            "transplant",
-            "the filled planform has no positive span or chord",
-        ));
-    }
-    let scaled: Vec<Vec<Point3<f64>>> = kept
-        .iter()
-        .map(|c| {
-            c.iter()
-                .map(|p| Point3::new(p.x * sx, target.y_min() + (p.y - y_lo) * sy, 0.0))
-                .collect()
-        })
-        .collect();
+    let (scaled, sx, sy) = scale_to_target(&kept, target)?;
     let skeleton = Skeleton::from_chains(&scaled, label)?;
     let target_uv: Vec<[f64; 2]> = planform(target).iter().map(|p| [p.x, p.y]).collect();
     let outside: f64 = skeleton
@@ -301,12 +337,12 @@ pub fn transplant(
     let outside_area_fraction = outside / skeleton.link_area();
     Ok(Transplant {
         skeleton,
-        extended_radials,
-        added_joints,
-        beyond_target,
-        trimmed_radials,
-        trimmed_joints,
-        dropped_radials,
+        extended_radials: fill.extended_radials,
+        added_joints: fill.added_joints,
+        beyond_target: fill.beyond_target,
+        trimmed_radials: fill.trimmed_radials,
+        trimmed_joints: fill.trimmed_joints,
+        dropped_radials: fill.dropped_radials,
         removed_radials,
         fill_scale: c,
         scale_x: sx,

@@ -2,7 +2,8 @@
 //!
 //! [`problem`] reads a problem TOML and runs it; it is the only module that
 //! knows every problem kind. [`swap`] is the paper's swap study (section
-//! 3.3); [`experiments`] holds the IRJP, sensitivity and transplant jobs;
+//! 3.3); [`experiments`] holds the IRJP and sensitivity jobs; [`transplant`]
+//! is the planform perturbation (section 3.3, figures 7 and 11);
 //! [`envelope`] and [`tensile`] are the runs that read their inputs and
 //! write their files and figures.
 //!
@@ -15,3 +16,4 @@ pub mod file;
 pub mod problem;
 pub mod swap;
 pub mod tensile;
+pub mod transplant;

@@ -41,7 +41,7 @@ pub enum Problem {
     /// An envelope over a grid of two gait inputs (see [`crate::analysis::envelope`]).
     Envelope(EnvelopeSetup),
     /// The paper's planform perturbation (`studies::TransplantProblem`).
-    Transplant(crate::studies::experiments::TransplantProblem),
+    Transplant(crate::studies::transplant::TransplantProblem),
     /// Sobol indices over gait and IRJP factors (`studies::SobolProblem`).
     Sobol(crate::studies::experiments::SobolProblem),
     /// Morris effects over gait and IRJP factors (`studies::MorrisProblem`).
@@ -318,14 +318,14 @@ fn run_fit(lp: &LoadedProblem, p: &FitProblem) -> Result<Vec<String>> {
 
 fn run_transplant(
     lp: &LoadedProblem,
-    p: &crate::studies::experiments::TransplantProblem,
+    p: &crate::studies::transplant::TransplantProblem,
 ) -> Result<Vec<String>> {
     let source = lp.file.existing("source", &p.source)?;
     let target = lp.file.existing("target", &p.target)?;
     let regions = lp.file.existing("regions", &p.regions)?;
     let dir = lp.file.output_dir(&p.output_dir);
     let oracle = crate::studies::experiments::default_oracle(&p.part1.into(), p.steps);
-    let (_, lines) = crate::studies::experiments::run_transplant(
+    let (_, lines) = crate::studies::transplant::run_transplant(
         p,
         &lp.file.path,
         [&source, &target, &regions],
