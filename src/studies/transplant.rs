@@ -134,7 +134,10 @@ pub struct CaseResult {
     pub edge_z: Vec<f64>,
 }
 
-fn run_case(
+/// Runs `skel` under `gait` (`steps` samples per cycle) and measures its
+/// mid-span trailing edge and its strains against `set`'s limits at level
+/// `level`: one case of the study.
+pub fn run_case(
     label: &str,
     skel: &Skeleton,
     gait: Gait,
@@ -207,6 +210,70 @@ pub struct TransplantReport {
     pub paper: Option<PaperFigures>,
     /// Which measure is compared with the paper.
     pub compared_measure: &'static str,
+    /// Both readings of figure 11 (see [`Figure11`]).
+    pub figure11: Figure11,
+}
+
+/// One reading of figure 11's "vertical joint displacement at the mid-span
+/// trailing edge", taken on the three cases of parts 1 and 2.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Reading {
+    /// The phase read (cycles, omega t / 2 pi) for the instant reading;
+    /// `None` for the amplitude.
+    pub phase_cycles: Option<f64>,
+    /// The target under the part 1 gait (mm).
+    pub target_mm: f64,
+    /// The transplant under the part 1 gait (mm).
+    pub transplant_mm: f64,
+    /// The transplant under the part 2 gait (mm).
+    pub part2_mm: f64,
+}
+
+/// Both readings of figure 11, and which one the paper's text supports.
+///
+/// In this model Nc only shifts each radial's phase (Phi = 2 pi Nc / R), so
+/// the largest z over the cycle at a fixed joint of the cownose-like
+/// planform barely moves with Nc; the paper nevertheless reports that Nc
+/// 0.2 -> 0.7 with Ns 0 brings the transplant's displacement close to the
+/// cownose's. Its figure 11 (like figures 4, 5 and 10) draws "displacement
+/// plots": the fin at one instant of the cycle. So the text supports the
+/// instant reading: every fin at the same phase, the one at which the
+/// target's point is highest (its "approximately 30 mm").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Figure11 {
+    /// The largest upward z over the cycle, each case at its own instant.
+    pub amplitude: Reading,
+    /// z at one instant: the sample at which the target's point is highest.
+    pub instant: Reading,
+    /// The reading the paper supports: `"instant"`.
+    pub supported: &'static str,
+    /// Why, in one sentence.
+    pub why: &'static str,
+}
+
+impl Figure11 {
+    /// Both readings of `target`, `transplant` and `part2`, each sampled at
+    /// the same phases of one cycle.
+    pub fn read(target: &CaseResult, transplant: &CaseResult, part2: &CaseResult) -> Figure11 {
+        let k = target.trailing_edge.k_max;
+        let at = |c: &CaseResult| c.edge_z.get(k).copied().unwrap_or(f64::NAN);
+        Figure11 {
+            amplitude: Reading {
+                phase_cycles: None,
+                target_mm: target.trailing_edge.max_z_mm,
+                transplant_mm: transplant.trailing_edge.max_z_mm,
+                part2_mm: part2.trailing_edge.max_z_mm,
+            },
+            instant: Reading {
+                phase_cycles: Some(k as f64 / target.edge_z.len().max(1) as f64),
+                target_mm: at(target),
+                transplant_mm: at(transplant),
+                part2_mm: at(part2),
+            },
+            supported: "instant",
+            why: "figure 11 draws displacement plots, the fin at one instant, and in this model Nc cannot change the amplitude at a fixed joint, yet the paper reports Nc 0.7 bringing the displacement close",
+        }
+    }
 }
 
 fn synthetic_note(paths: &[&Path]) -> Vec<String> {
@@ -295,6 +362,7 @@ pub fn run_transplant(
             });
         }
     }
+    let figure11 = Figure11::read(&real, &moved, &part2);
     let report = TransplantReport {
         radials: skel.radials(),
         max_segments: skel.max_segments(),
@@ -312,6 +380,7 @@ pub fn run_transplant(
         sweep_method: p.sweep.as_ref().map(|s| s.method),
         paper: p.paper,
         compared_measure: "max_z_mm: the largest upward displacement of the mid-span trailing edge from the rest plane over the cycle",
+        figure11,
     };
     write_transplant(
         &report,
@@ -365,6 +434,40 @@ fn write_transplant(
         save(&fig, &out.path("sweep"), (820, 500))?;
     }
     Ok(())
+}
+
+/// Both readings of figure 11, side by side, and the one the paper supports.
+fn figure11_lines(f: &Figure11, paper: Option<PaperFigures>) -> Vec<String> {
+    let row = |name: &str, r: &Reading| {
+        format!(
+            "  {name:<44} target {:6.2} mm  transplant {:6.2} mm  part 2 {:6.2} mm  (transplant / target {:.2})",
+            r.target_mm,
+            r.transplant_mm,
+            r.part2_mm,
+            r.transplant_mm / r.target_mm
+        )
+    };
+    vec![
+        format!(
+            "figure 11 read two ways{}:",
+            paper.map_or(String::new(), |p| format!(
+                " (paper: target about {} mm, transplant about {} mm)",
+                p.real_mm, p.transplant_mm
+            ))
+        ),
+        row("amplitude (largest z over the cycle):", &f.amplitude),
+        row(
+            &format!(
+                "instant (phase {:.2}, the target's highest):",
+                f.instant.phase_cycles.unwrap_or(f64::NAN)
+            ),
+            &f.instant,
+        ),
+        format!(
+            "  the paper supports the {} reading: {}",
+            f.supported, f.why
+        ),
+    ]
 }
 
 /// `sweep.csv`: one row per angle, the reason in the last column when the
@@ -563,6 +666,7 @@ fn transplant_lines(rep: &TransplantReport, p: &TransplantProblem, dir: &Path) -
     lines.push(row(&rep.part1[0], rep.paper.map(|p| p.real_mm)));
     lines.push(row(&rep.part1[1], rep.paper.map(|p| p.transplant_mm)));
     lines.push(row(&rep.part2, None));
+    lines.extend(figure11_lines(&rep.figure11, rep.paper));
     if !rep.sweep.is_empty() {
         lines.push(format!(
             "largest feasible amplitude (target: {:.1} mm):",

@@ -286,6 +286,20 @@ fn the_shipped_transplant_problem_reproduces_the_study() {
         .as_f64()
         .is_some());
     assert_eq!(v["part2"]["feasible"], false, "part 2 passes the limits");
+    let f = &v["figure11"];
+    assert_eq!(f["supported"], "instant");
+    let mm = |reading: &str, case: &str| f[reading][case].as_f64().expect("a number");
+    assert_eq!(mm("amplitude", "target_mm"), mm("instant", "target_mm"));
+    for case in ["transplant_mm", "part2_mm"] {
+        assert!(
+            mm("instant", case) <= mm("amplitude", case),
+            "{case}: one instant above the largest z over the cycle"
+        );
+    }
+    assert!(
+        stdout.contains("the paper supports the instant reading"),
+        "{stdout}"
+    );
     assert_eq!(v["sweep"].as_array().map(Vec::len), Some(13));
     let csv = std::fs::read_to_string(out.join("transplant.csv")).expect("csv");
     assert!(csv.starts_with("# SYNTHETIC"), "{csv:.200}");
@@ -303,5 +317,49 @@ fn a_transplant_problem_with_an_unknown_key_is_refused_with_its_line() {
     assert!(
         stderr.contains("transplant_unknown_key.toml:") && stderr.contains("trimm"),
         "{stderr}"
+    );
+}
+
+/// Why figure 11 cannot be the amplitude: in this model Nc only shifts each
+/// radial's phase, so the largest z over the cycle of every margin joint is
+/// the same for Nc 0.2 and 0.7, while the fin at one instant changes.
+#[test]
+fn nc_moves_the_margin_at_an_instant_but_not_its_amplitude() {
+    let skel = skeleton("cownose");
+    let n = 2000;
+    let opts = EvalOptions {
+        derivatives: false,
+        record: false,
+    };
+    let run = |nc: f64| {
+        let mut g = Gait::from(COWNOSE_TABLE1);
+        g.nc = nc;
+        let mut ws = Workspace::uniform(&skel, n, opts).expect("workspace");
+        evaluate(&skel, &mut ws, &g).expect("evaluate");
+        ws
+    };
+    let (a, b) = (run(0.2), run(0.7));
+    let mut largest_instant_change = 0.0f64;
+    for r in 1..=skel.radials() {
+        let max_z = |ws: &Workspace| {
+            (0..n)
+                .map(|k| ws.margin_z(k, r))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let (za, zb) = (max_z(&a), max_z(&b));
+        // a phase shift off the sample grid moves a sampled maximum by at
+        // most about z (pi/n)^2 / 2
+        assert!(
+            (za - zb).abs() <= 1e-5 * za.abs().max(1.0),
+            "radial {r}: amplitude {za} mm at Nc 0.2, {zb} mm at Nc 0.7"
+        );
+        for k in 0..n {
+            largest_instant_change =
+                largest_instant_change.max((a.margin_z(k, r) - b.margin_z(k, r)).abs());
+        }
+    }
+    assert!(
+        largest_instant_change > 5.0,
+        "Nc 0.2 -> 0.7 moves no margin joint at any instant by more than {largest_instant_change} mm"
     );
 }
