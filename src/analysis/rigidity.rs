@@ -309,6 +309,28 @@ pub enum PairFault {
 
 /// Checks one radial: `flat` and `deformed` joints 0..=n (mm, as digitized,
 /// the same joints in the same order).
+///
+/// A radial along x whose three segments rise by 5, 10 and 15 degrees
+/// about their hinges is a rigid chain; stretching its last segment by
+/// 2 mm is not.
+///
+/// ```
+/// use nalgebra::Point3;
+/// use raygait::analysis::rigidity::{check_radial, RigidityOptions};
+/// let flat: Vec<Point3<f64>> = (0..4).map(|i| Point3::new(10.0 * i as f64, 5.0, 0.0)).collect();
+/// let mut bent = vec![flat[0]];
+/// for (s, deg) in [5.0f64, 10.0, 15.0].iter().enumerate() {
+///     let t = deg.to_radians();
+///     let p = bent[s] + nalgebra::Vector3::new(10.0 * t.cos(), 0.0, 10.0 * t.sin());
+///     bent.push(p);
+/// }
+/// let opts = RigidityOptions::default();
+/// let rigid = check_radial(1, &flat, &bent, &opts).expect("a checkable pair");
+/// assert!(rigid.rigid && rigid.max_residual_mm < 1e-6);
+/// bent[3].x += 2.0;
+/// let stretched = check_radial(1, &flat, &bent, &opts).expect("a checkable pair");
+/// assert!(!stretched.rigid && stretched.flagged_segments.contains(&3));
+/// ```
 pub fn check_radial(
     radial: u32,
     flat: &[Point3<f64>],

@@ -710,6 +710,35 @@ fn amplitude_derivatives(
 }
 
 /// The per-joint gradient of `objective` (see [`MapObjective`]).
+///
+/// `ws` must hold a recorded evaluation (`EvalOptions::record`). The
+/// entry of the joint that moves the worst link most agrees with a
+/// forward difference of a real slide of that joint:
+///
+/// ```
+/// use raygait::analysis::sensitivity::{joint_map, MapObjective, SlideJacobian};
+/// use raygait::geometry::irjp::{slide, IrjpOptions};
+/// use raygait::prelude::*;
+/// let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/skeletons/cownose.csv");
+/// let (skel, _) = read_skeleton(&path, SkeletonOptions::default())?;
+/// let gait = Gait::from_degrees(1.45, 0.2, 0.2, 0.5, 0.0);
+/// let opts = EvalOptions { derivatives: false, record: true };
+/// let peak = |s: &Skeleton| -> raygait::Result<f64> {
+///     let mut ws = Workspace::uniform(s, 64, opts)?;
+///     evaluate(s, &mut ws, &gait)?;
+///     Ok(ws.max_peak_strain())
+/// };
+/// let mut ws = Workspace::uniform(&skel, 64, opts)?;
+/// evaluate(&skel, &mut ws, &gait)?;
+/// let map = joint_map(&skel, &ws, &SlideJacobian::new(&skel, &ws)?, MapObjective::Max);
+/// let g = map.iter().max_by(|a, b| a.outward_per_mm.abs().total_cmp(&b.outward_per_mm.abs())).unwrap();
+/// let h = 1e-5;
+/// let moved = slide(&skel, g.radial, g.joint, h, &IrjpOptions::default(), &path)?;
+/// let fd = (peak(&moved)? - peak(&skel)?) / h;
+/// assert!(g.outward_per_mm != 0.0);
+/// assert!((fd - g.outward_per_mm).abs() < 1e-3 * g.outward_per_mm.abs() + 1e-9, "{fd} vs {}", g.outward_per_mm);
+/// # Ok::<(), raygait::Error>(())
+/// ```
 pub fn joint_map(
     skel: &Skeleton,
     ws: &Workspace,

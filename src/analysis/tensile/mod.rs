@@ -345,6 +345,39 @@ pub struct Analysis {
 /// Analyses `samples` with one sites file per species. Refuses samples of a
 /// species without a sites file, sites the file does not define, two sites
 /// files for one species, and malformed records (naming file and row).
+///
+/// A hand-computed case: loads 0, 10, 20, 3 N over displacements 0..3 mm
+/// peak at row 2; 40% of the peak (8 N) is crossed between rows 2 and 3,
+/// at 12/17 of the way, so the failure strain is (2 + 12/17) mm over the
+/// gauge length.
+///
+/// ```
+/// use raygait::analysis::tensile::{analyze, Sample, Site, Sites};
+/// use std::path::PathBuf;
+/// let sample = |name: &str, gauge: f64| Sample {
+///     file: PathBuf::from(name),
+///     gauge_length_mm: gauge,
+///     species: "demo".into(),
+///     fin: name.into(),
+///     site: "P".into(),
+///     time_s: vec![0.0, 1.0, 2.0, 3.0],
+///     load_n: vec![0.0, 10.0, 20.0, 3.0],
+///     displacement_mm: vec![0.0, 1.0, 2.0, 3.0],
+///     lines: vec![2, 3, 4, 5],
+/// };
+/// let sites = Sites {
+///     species: "demo".into(),
+///     description: String::new(),
+///     sites: vec![Site { name: "P".into(), polygon: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]] }],
+///     source: PathBuf::from("sites.toml"),
+/// };
+/// let a = analyze(&[sample("a.csv", 10.0), sample("b.csv", 20.0)], &[sites])?;
+/// let strain = (2.0 + 12.0 / 17.0) / 10.0;
+/// assert!((a.failures[0].failure_strain - strain).abs() < 1e-12);
+/// assert!((a.failures[1].failure_strain - strain / 2.0).abs() < 1e-12);
+/// assert!((a.report.species[0].mean - 0.75 * strain).abs() < 1e-12);
+/// # Ok::<(), raygait::Error>(())
+/// ```
 pub fn analyze(samples: &[Sample], sites: &[Sites]) -> Result<Analysis> {
     for (i, s) in sites.iter().enumerate() {
         if let Some(o) = sites[..i].iter().find(|o| o.species == s.species) {
