@@ -35,6 +35,9 @@ enum Command {
     Run {
         /// The problem file.
         problem: PathBuf,
+        /// Print the report as JSON (`kind = "findings"` only).
+        #[arg(long)]
+        json: bool,
     },
     /// Skeleton tools: generate synthetic skeletons, describe a skeleton.
     #[command(subcommand)]
@@ -72,7 +75,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Maxamp(a) => cli::maxamp::run(a),
         Command::Envelope(a) => cli::envelope::run(*a),
-        Command::Run { problem } => cli::run_problem(&problem),
+        Command::Run { problem, json } => cli::run_problem(&problem, json),
         Command::Skeleton(c) => cli::skeleton::run(c),
         Command::Limits(a) => cli::limits::run(a),
         Command::Rigidity(a) => cli::rigidity::run(a),

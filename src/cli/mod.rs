@@ -23,9 +23,13 @@ pub mod track;
 use std::path::{Component, Path, PathBuf};
 use std::process::ExitCode;
 
-/// `raygait run PROBLEM`.
-pub fn run_problem(problem: &Path) -> anyhow::Result<ExitCode> {
+/// `raygait run PROBLEM [--json]`.
+pub fn run_problem(problem: &Path, json: bool) -> anyhow::Result<ExitCode> {
     let lp = raygait::studies::problem::load_problem(problem)?;
+    if json {
+        println!("{}", raygait::studies::problem::run_problem_json(&lp)?);
+        return Ok(ExitCode::SUCCESS);
+    }
     let unit = match lp.problem {
         raygait::studies::problem::Problem::Envelope(_) => "cells",
         _ => "evaluations",

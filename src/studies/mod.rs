@@ -4,7 +4,8 @@
 //! knows every problem kind. [`swap`] is the paper's swap study (section
 //! 3.3); [`experiments`] holds the IRJP and sensitivity jobs; [`transplant`]
 //! is the planform perturbation (section 3.3, figures 7 and 11);
-//! [`envelope`] and [`tensile`] are the runs that read their inputs and
+//! [`findings`] checks every published finding under a criterion written
+//! in its problem file; [`envelope`] and [`tensile`] are the runs that read their inputs and
 //! write their files and figures.
 //!
 //! May use: every layer below it (`analysis`, `io`, `plot` and their
@@ -13,6 +14,7 @@
 pub mod envelope;
 pub mod experiments;
 pub mod file;
+pub mod findings;
 pub mod problem;
 pub mod swap;
 pub mod tensile;

@@ -48,6 +48,8 @@ pub enum Problem {
     Morris(crate::studies::experiments::MorrisProblem),
     /// Gait inputs fitted to a tracked fin edge.
     Fit(Box<FitProblem>),
+    /// The paper's findings, each under its criterion (`studies::findings`).
+    Findings(crate::studies::findings::FindingsProblem),
 }
 
 /// `kind = "fit"`: gait inputs fitted to a track, within strain limits when
@@ -248,6 +250,26 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Sobol(p) => run_sobol(lp, p, progress),
         Problem::Morris(p) => run_morris(lp, p, progress),
         Problem::Fit(p) => run_fit(lp, p),
+        Problem::Findings(p) => crate::studies::findings::run_findings(&lp.file, p).map(|(_, l)| l),
+    }
+}
+
+/// Runs a loaded problem whose kind has a JSON report (`findings`) and
+/// returns that report, for `raygait run --json`; refuses the other kinds,
+/// which write their JSON to their output folder.
+pub fn run_problem_json(lp: &LoadedProblem) -> Result<String> {
+    match &lp.problem {
+        Problem::Findings(p) => {
+            let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
+            crate::studies::experiments::json(&report)
+        }
+        _ => Err(Error::input(
+            &lp.file.path,
+            None,
+            InputError::Other(
+                "`run --json` prints the report of `kind = \"findings\"` only; this kind writes its JSON to its output folder".into(),
+            ),
+        )),
     }
 }
 

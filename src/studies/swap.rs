@@ -22,6 +22,7 @@ use crate::io::OutputSet;
 use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
 use crate::model::regions::{Limits, RegionSet, Verdict};
+use crate::model::skeleton::Skeleton;
 use crate::plot::strainmap::{ColorBy, StrainMap};
 use crate::studies::file::ProblemFile;
 use serde::{Deserialize, Serialize};
@@ -251,13 +252,6 @@ pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
             let gait = Gait::from(inp.gait);
             evaluate(&skel, &mut ws, &gait)?;
             let verdict = Verdict::new(&skel, &ws, &limits);
-            let (mut peak, mut at) = (f64::NEG_INFINITY, 0);
-            for l in 0..skel.links().len() {
-                if ws.peak_strain(l) > peak {
-                    peak = ws.peak_strain(l);
-                    at = l;
-                }
-            }
             let stem = format!("{}_{}", slug(&sk.name), slug(&inp.name));
             let title = format!("{} skeleton, {} inputs", sk.name, inp.name);
             let regions = Some((&set, &limits));
@@ -275,49 +269,14 @@ pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
                 format!("links_{stem}.csv"),
                 links_csv_with_regions(&skel, &ws, &set, &limits, &verdict).as_bytes(),
             )?;
-            let link = skel.links()[at];
-            let (total, below) =
-                skel.links()
-                    .iter()
-                    .enumerate()
-                    .fold((0.0, 0.0), |(t, b), (l, k)| {
-                        let low = if ws.peak_strain(l) < 0.05 {
-                            k.area
-                        } else {
-                            0.0
-                        };
-                        (t + k.area, b + low)
-                    });
-            rows.push(SwapRow {
-                skeleton: sk.name.clone(),
-                inputs: inp.name.clone(),
-                peak_strain: peak,
-                peak_radial: link.radial,
-                peak_joint: link.joint,
-                peak_u: link.midpoint.x / skel.span(),
-                peak_v: (link.midpoint.y - skel.y_min()) / skel.chord(),
-                area_below_5pct: below / total,
-                max_share_of_limit: verdict
-                    .link_share
-                    .iter()
-                    .copied()
-                    .fold(f64::NEG_INFINITY, f64::max),
-                exceed_area_fraction: verdict.exceed_area_fraction,
-                feasible: verdict.feasible,
-                regions_over: verdict
-                    .regions
-                    .iter()
-                    .filter(|r| r.links_over > 0)
-                    .map(|r| r.name.clone())
-                    .collect(),
-                nearest_assigned_links: verdict.nearest_assigned_links,
-                paper: p
-                    .paper
-                    .iter()
-                    .find(|q| q.skeleton == sk.name && q.inputs == inp.name)
-                    .map_or_else(String::new, |q| q.reports.clone()),
-                map: format!("map_{stem}"),
-            });
+            let mut row = measure_row(&skel, &ws, &verdict, &sk.name, &inp.name);
+            row.paper = p
+                .paper
+                .iter()
+                .find(|q| q.skeleton == sk.name && q.inputs == inp.name)
+                .map_or_else(String::new, |q| q.reports.clone());
+            row.map = format!("map_{stem}");
+            rows.push(row);
         }
     }
     for (stem, map) in scale_maps(maps, p.scale)? {
@@ -330,6 +289,64 @@ pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
     lines.push(md);
     lines.push(format!("wrote {}", dir.display()));
     Ok(lines)
+}
+
+/// One row of the swap table: `skel` (named `skeleton`) evaluated in `ws`
+/// under the inputs named `inputs`, judged by `verdict`; `paper` and `map`
+/// are left empty for the caller.
+pub fn measure_row(
+    skel: &Skeleton,
+    ws: &Workspace,
+    verdict: &Verdict,
+    skeleton: &str,
+    inputs: &str,
+) -> SwapRow {
+    let (mut peak, mut at) = (f64::NEG_INFINITY, 0);
+    for l in 0..skel.links().len() {
+        if ws.peak_strain(l) > peak {
+            peak = ws.peak_strain(l);
+            at = l;
+        }
+    }
+    let link = skel.links()[at];
+    let (total, below) = skel
+        .links()
+        .iter()
+        .enumerate()
+        .fold((0.0, 0.0), |(t, b), (l, k)| {
+            let low = if ws.peak_strain(l) < 0.05 {
+                k.area
+            } else {
+                0.0
+            };
+            (t + k.area, b + low)
+        });
+    SwapRow {
+        skeleton: skeleton.into(),
+        inputs: inputs.into(),
+        peak_strain: peak,
+        peak_radial: link.radial,
+        peak_joint: link.joint,
+        peak_u: link.midpoint.x / skel.span(),
+        peak_v: (link.midpoint.y - skel.y_min()) / skel.chord(),
+        area_below_5pct: below / total,
+        max_share_of_limit: verdict
+            .link_share
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max),
+        exceed_area_fraction: verdict.exceed_area_fraction,
+        feasible: verdict.feasible,
+        regions_over: verdict
+            .regions
+            .iter()
+            .filter(|r| r.links_over > 0)
+            .map(|r| r.name.clone())
+            .collect(),
+        nearest_assigned_links: verdict.nearest_assigned_links,
+        paper: String::new(),
+        map: String::new(),
+    }
 }
 
 /// The table as CSV (strains and fractions as fractions).

@@ -126,6 +126,8 @@ pub struct CaseResult {
     pub feasible: bool,
     /// Area fraction over its limit.
     pub exceed_area_fraction: f64,
+    /// Largest peak strain / limit over the links.
+    pub max_share_of_limit: f64,
     /// Per-link peak strains (for the figures).
     #[serde(skip)]
     pub link_peaks: Vec<f64>,
@@ -157,6 +159,11 @@ pub fn run_case(
         peak_strain: ws.max_peak_strain(),
         feasible: v.feasible,
         exceed_area_fraction: v.exceed_area_fraction,
+        max_share_of_limit: v
+            .link_share
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max),
         link_peaks: (0..skel.links().len()).map(|l| ws.peak_strain(l)).collect(),
         edge_z: (0..ws.samples()).map(|k| edge.z(&ws, k)).collect(),
     })

@@ -9,6 +9,7 @@ mod docs;
 mod domain;
 mod envelope;
 mod feasibility;
+mod findings;
 mod fit;
 mod hydro;
 mod irjp;
