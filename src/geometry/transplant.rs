@@ -246,12 +246,12 @@ fn kept_indices(r_s: usize, r_t: usize) -> Vec<usize> {
     }
 }
 
+/// Chains of rest joints, one a radial.
+type Chains = Vec<Vec<Point3<f64>>>;
+
 /// Step 3: `kept` scaled to `target`'s span and chord, y_min moved to the
 /// target's; also the x and y scales.
-fn scale_to_target(
-    kept: &[&Vec<Point2<f64>>],
-    target: &Skeleton,
-) -> Result<(Vec<Vec<Point3<f64>>>, f64, f64)> {
+fn scale_to_target(kept: &[&Vec<Point2<f64>>], target: &Skeleton) -> Result<(Chains, f64, f64)> {
     let (mut x_max, mut y_lo, mut y_hi) = (f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for p in kept.iter().flat_map(|c| c.iter()) {
         x_max = x_max.max(p.x);
