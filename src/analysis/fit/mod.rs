@@ -28,7 +28,7 @@
 //! each unconstrained solution and the best gait within every limit is
 //! returned, with the regions that bind and the unconstrained fit beside
 //! it. The returned gait is checked by a fresh evaluation and
-//! [`Verdict`]; it is called feasible only when the verdict says so.
+//! [`Verdict`](crate::model::regions::Verdict); it is called feasible only when the verdict says so.
 //!
 //! Uncertainty: Cov = s^2 (J' W J)^-1 at the returned gait, s^2 the
 //! weighted residual variance with n - p degrees of freedom, from a thin

@@ -183,7 +183,7 @@ pub struct FitCurves {
 }
 
 impl FitCurves {
-    /// Curves of `outcome` (from [`fit_track`] on `skel` and `track`),
+    /// Curves of `outcome` (from [`fit_track`](super::fit_track) on `skel` and `track`),
     /// `points` model points over the cycle.
     pub fn new(
         skel: &Skeleton,

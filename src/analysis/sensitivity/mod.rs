@@ -19,11 +19,11 @@
 //! differentiated at their peak sample (Danskin), as `kinematics` does for
 //! the gait inputs. These derivatives are exact (no step) wherever the
 //! peak sample and the worst link of a region do not switch; at a joint
-//! where the path bends they are one-sided ([`Side`]).
+//! where the path bends they are one-sided ([`Side`](crate::geometry::irjp::Side)).
 //!
 //! Derivatives with respect to the pattern parameters (alpha, spacing f
 //! about a pivot, `irjp::Pattern`) at the identity are these joint
-//! derivatives times the exact joint rates of [`pattern_rates`] (chain
+//! derivatives times the exact joint rates of [`pattern_rates`](crate::geometry::irjp::pattern_rates) (chain
 //! rule). The exceed-area fraction is piecewise smooth: its derivative holds
 //! the set of links over their limits fixed, and the report states the
 //! parameter interval over which that set stays fixed (to first order).
