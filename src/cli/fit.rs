@@ -5,7 +5,8 @@ use super::track::{load_track, DlcArgs};
 use anyhow::Context;
 use clap::Args;
 use raygait::analysis::fit::{
-    fit_track_with, Constraint, FitCurves, FitProgress, FitSettings, FitStatus, FitStep, Loss,
+    fit_track_with, CiMethod, Constraint, FitCurves, FitProgress, FitSettings, FitStatus, FitStep,
+    Loss,
 };
 use raygait::model::regions::{Limits, RegionSet};
 use raygait::plot::fit::FitFigure;
@@ -70,6 +71,16 @@ pub struct FitArgs {
     /// Weight samples by their tracking likelihood.
     #[arg(long)]
     likelihood_weights: bool,
+    /// How the 95% intervals are made: wald (s^2 (J'WJ)^-1), profile
+    /// (profile likelihood) or bootstrap (residual bootstrap, --boot N).
+    #[arg(long, value_enum, default_value_t = CiMethod::default())]
+    ci: CiMethod,
+    /// Bootstrap replicates with --ci bootstrap (at least 20).
+    #[arg(long, default_value_t = 200)]
+    boot: usize,
+    /// Seed of the bootstrap's resampling.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
     /// Screened starts refined by Gauss-Newton.
     #[arg(long, default_value_t = 3)]
     starts: usize,
@@ -91,6 +102,9 @@ fn settings(a: &FitArgs) -> anyhow::Result<FitSettings> {
         likelihood_weights: a.likelihood_weights,
         starts: a.starts,
         max_iters: a.max_iters,
+        ci: a.ci,
+        boot: a.boot,
+        seed: a.seed,
         ..FitSettings::default()
     };
     for item in &a.fix {

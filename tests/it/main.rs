@@ -10,6 +10,7 @@ mod domain;
 mod envelope;
 mod feasibility;
 mod fit;
+mod fit_ci;
 mod hydro;
 mod irjp;
 mod layers;

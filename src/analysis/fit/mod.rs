@@ -37,6 +37,7 @@
 //! reported as not identified (interval `null`), and the others' intervals
 //! are then conditional on them. The intervals ignore the strain limits.
 
+mod ci;
 mod model;
 mod report;
 mod runs;
@@ -45,6 +46,7 @@ mod setup;
 mod sqp;
 mod stats;
 
+pub use ci::CiMethod;
 pub use model::{gait_of, margin_skeleton, TrackModel};
 pub use report::{Ci95, Correlation, FitCurves, FitOutcome, FitReport, FitSolution, TrackSummary};
 pub use sqp::{FitProgress, FitState, FitStep, BACKOFF};
@@ -58,7 +60,7 @@ use runs::{best_of, constrained, distinct, runs, RunEnd, Runner};
 use serde::{Deserialize, Serialize};
 use setup::Setup;
 use sqp::RunSpec;
-use stats::{robust_scale, solution, Context};
+use stats::{robust_scale, solution, Context, Solved};
 
 /// Number of unknowns: theta_max, Nc, Ns, delta, phase, period.
 pub const NX: usize = 6;
@@ -252,6 +254,12 @@ pub struct FitSettings {
     pub max_iters: u64,
     /// Samples per cycle of the strain check.
     pub strain_samples: usize,
+    /// How the 95% intervals are made.
+    pub ci: CiMethod,
+    /// Bootstrap replicates (`ci = "bootstrap"`), at least 20.
+    pub boot: usize,
+    /// Seed of the bootstrap's resampling.
+    pub seed: u64,
 }
 
 impl Default for FitSettings {
@@ -265,6 +273,9 @@ impl Default for FitSettings {
             starts: 3,
             max_iters: 100,
             strain_samples: 100,
+            ci: CiMethod::Wald,
+            boot: 200,
+            seed: 1,
         }
     }
 }
@@ -359,6 +370,10 @@ pub fn fit_track_with(
         track,
         constraint,
         strain_samples: settings.strain_samples,
+        ci: settings.ci,
+        boot: settings.boot,
+        seed: settings.seed,
+        max_iters: settings.max_iters,
     };
     let unc_x = setup.wrap(unc.x);
     let mut warnings: Vec<String> = track.warnings.clone();
@@ -370,10 +385,11 @@ pub fn fit_track_with(
         &unc_x,
         unc.status,
         unc.iterations,
+        true,
         &mut unc_warnings,
     )?;
     let (chosen_x, status, iterations) = match constraint {
-        Some(c) if unc_sol.feasible == Some(false) => {
+        Some(c) if unc_sol.solution.feasible == Some(false) => {
             let mut strain = StrainModel::new(skel, c.limits, settings.strain_samples)?;
             let (x, status, iterations) =
                 constrained(&mut model, &mut strain, spec, &free.ends, &runner)?;
@@ -389,25 +405,34 @@ pub fn fit_track_with(
             (unc_x, unc.status, unc.iterations)
         }
     };
-    let mut fit = if chosen_x == unc_x {
-        unc_sol.clone()
+    let chosen = if chosen_x == unc_x {
+        None
     } else {
-        solution(
+        let held_off = solution(
             &ctx,
             &mut model,
             spec,
             &chosen_x,
             status,
             iterations,
+            false,
             &mut warnings,
-        )?
+        )?;
+        Some(held_off)
     };
+    let Solved {
+        solution: mut fit,
+        uncertainty,
+    } = chosen.unwrap_or_else(|| Solved {
+        solution: unc_sol.solution.clone(),
+        uncertainty: unc_sol.uncertainty.clone(),
+    });
     if fit.feasible == Some(false) {
         fit.status = FitStatus::Infeasible;
     }
     let report = FitReport {
         fit,
-        unconstrained: constraint.map(|_| unc_sol),
+        unconstrained: constraint.map(|_| unc_sol.solution),
         level: constraint.map(|c| c.limits.level),
         loss: settings.loss,
         loss_scale_mm: free.loss_scale_mm,
@@ -422,6 +447,7 @@ pub fn fit_track_with(
         gait: gait_of(&chosen_x),
         period_s: chosen_x[5],
         unconstrained: constraint.map(|_| (gait_of(&unc_x), unc_x[5])),
+        uncertainty,
         report,
     })
 }

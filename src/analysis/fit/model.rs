@@ -83,6 +83,7 @@ pub fn margin_skeleton(skel: &Skeleton, stations: &[f64]) -> Result<Skeleton> {
 /// The residual function of the fit: data, weights, and a workspace at
 /// the track's sample phases. Unknowns `x` are (theta_max (rad), Nc, Ns,
 /// delta (rad), phase (cycles), T (s)).
+#[derive(Clone)]
 pub struct TrackModel {
     pub(crate) margin: Skeleton,
     pub(crate) stations: Stations,

@@ -1,8 +1,10 @@
 //! What a fit reports: the `fit --json` objects, the human summary, and
 //! the model-against-data curves of the fit figure.
 
+use super::ci::CiMethod;
 use super::model::TrackModel;
 use super::{FitStatus, Loss, NX, SHORT_NAMES, UNKNOWN_NAMES};
+use crate::analysis::feasibility::GaitUncertainty;
 use crate::error::Result;
 use crate::model::gait::Gait;
 use crate::model::regions::Verdict;
@@ -75,6 +77,8 @@ pub struct FitSolution {
     pub peak_strain: f64,
     /// 95% intervals.
     pub ci95: Ci95,
+    /// How `ci95` was made: `wald`, `profile` or `bootstrap`.
+    pub ci_method: CiMethod,
     /// Correlation matrix of the estimated unknowns.
     pub correlation: Correlation,
     /// Gauss-Newton/SQP steps of the run that found it.
@@ -161,6 +165,10 @@ pub struct FitOutcome {
     pub period_s: f64,
     /// The unconstrained gait and period, when limits were given.
     pub unconstrained: Option<(Gait, f64)>,
+    /// The returned gait's uncertainty: its bootstrap refits with
+    /// `--ci bootstrap`, else Normal(gait, Wald covariance); the input of
+    /// [`crate::analysis::feasibility::feasible_probability`].
+    pub uncertainty: GaitUncertainty,
 }
 
 /// Model against data over one gait cycle at each station (the paper's
@@ -241,6 +249,7 @@ impl FitSolution {
             self.period_s,
         ];
         let units = [" deg", "", "", " deg", " cycles", " s"];
+        let _ = writeln!(out, "  95% intervals: {}", self.ci_method.name());
         for j in 0..NX {
             let what = if fixed.iter().any(|f| f == UNKNOWN_NAMES[j]) {
                 "(fixed)".to_string()

@@ -20,7 +20,7 @@ pub(super) struct RunEnd {
     pub(super) best_feasible: Option<([f64; NX], f64)>,
 }
 
-fn run(
+pub(super) fn run(
     model: &mut TrackModel,
     strain: Option<&mut StrainModel<'_>>,
     spec: &RunSpec,
@@ -179,7 +179,7 @@ pub(super) fn constrained(
 }
 
 /// A "run" with every unknown fixed: the start itself.
-fn fixed_end(model: &mut TrackModel, spec: &RunSpec, x: &[f64; NX]) -> Result<RunEnd> {
+pub(super) fn fixed_end(model: &mut TrackModel, spec: &RunSpec, x: &[f64; NX]) -> Result<RunEnd> {
     let mut r = vec![0.0; model.len()];
     model.eval(x, &mut r, None)?;
     Ok(RunEnd {

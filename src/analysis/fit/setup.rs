@@ -3,10 +3,14 @@
 //! conversion between file units (degrees) and internal units (radians),
 //! and the checks of the settings before any work starts.
 
-use super::{screen, Constraint, FitSettings, MIN_CYCLES, NX, UNKNOWN_NAMES};
+use super::{screen, CiMethod, Constraint, FitSettings, MIN_CYCLES, NX, UNKNOWN_NAMES};
 use crate::error::{Error, Result};
 use crate::model::skeleton::Skeleton;
 use crate::model::track::Track;
+
+/// Fewest bootstrap replicates: the 2.5% percentile then lies between
+/// the lowest two refits.
+const MIN_BOOT: usize = 20;
 
 /// The gait inputs' bounds are those of every study
 /// ([`crate::analysis::space::DEFAULT_BOUNDS`]); the phase is free.
@@ -64,6 +68,15 @@ pub(super) fn check(
         return Err(Error::setting(
             "loss_scale_mm",
             format!("{c} must be a positive number of mm"),
+        ));
+    }
+    if settings.ci == CiMethod::Bootstrap && settings.boot < MIN_BOOT {
+        return Err(Error::setting(
+            "boot",
+            format!(
+                "{} bootstrap replicates are too few for 95% percentiles: give at least {MIN_BOOT}",
+                settings.boot
+            ),
         ));
     }
     if let Some(c) = constraint {

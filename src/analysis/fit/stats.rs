@@ -2,11 +2,13 @@
 //! s^2 (J' W J)^-1 from a thin SVD of the column-scaled Jacobian (faer),
 //! the identifiability checks, and the [`FitSolution`] that reports them.
 
-use super::model::{strain_gait, TrackModel};
+use super::ci::{self, CiMethod};
+use super::model::{gait_of, strain_gait, TrackModel};
 use super::report::{Ci95, Correlation, FitSolution};
 use super::setup::to_file;
 use super::sqp::{self, RunSpec};
-use super::{Constraint, FitStatus, BINDING_TOL, NX, SHORT_NAMES, UNKNOWN_NAMES};
+use super::{Constraint, FitStatus, Loss, BINDING_TOL, NX, SHORT_NAMES, UNKNOWN_NAMES};
+use crate::analysis::feasibility::GaitUncertainty;
 use crate::error::Result;
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
 use crate::model::regions::Verdict;
@@ -24,6 +26,13 @@ struct Stats {
     sensitivity: [Option<f64>; NX],
     /// Half-width of the 95% interval in natural scales.
     width: [Option<f64>; NX],
+    /// Weighted residual variance s^2 (n - p degrees of freedom).
+    s2: f64,
+    /// Student's 97.5% quantile with n - p degrees of freedom.
+    tq: f64,
+    /// Covariance s^2 (J' W J)^-1 (internal units); zero rows for fixed
+    /// and unidentified unknowns.
+    cov: [[f64; NX]; NX],
 }
 
 /// Statistics at `x` from its residuals `r` and Jacobian `jac`.
@@ -61,6 +70,9 @@ fn statistics(model: &TrackModel, spec: &RunSpec, x: &[f64; NX], r: &[f64], jac:
         unidentified: Vec::new(),
         sensitivity: [None; NX],
         width: [None; NX],
+        s2,
+        tq: 1.959963984540054,
+        cov: [[0.0; NX]; NX],
     };
     let scale = |j: usize| spec.scale[j];
     let inv = loop {
@@ -123,9 +135,13 @@ fn statistics(model: &TrackModel, spec: &RunSpec, x: &[f64; NX], r: &[f64], jac:
     let tq = statrs::distribution::StudentsT::new(0.0, 1.0, dof as f64)
         .map(|t| statrs::distribution::ContinuousCDF::inverse_cdf(&t, 0.975))
         .unwrap_or(1.959963984540054);
+    stats.tq = tq;
     let p = active.len();
     for a in 0..p {
         let j = active[a];
+        for b in 0..p {
+            stats.cov[j][active[b]] = s2 * inv[a][b] * scale(j) * scale(active[b]);
+        }
         let sd_scaled = (s2 * inv[a][a]).sqrt();
         let half = tq * sd_scaled * scale(j);
         stats.ci95[j] = Some([x[j] - half, x[j] + half]);
@@ -154,8 +170,23 @@ pub(super) struct Context<'s, 'a> {
     pub(super) track: &'s Track,
     pub(super) constraint: Option<Constraint<'a>>,
     pub(super) strain_samples: usize,
+    /// Interval method, bootstrap replicates and seed, refit iterations.
+    pub(super) ci: CiMethod,
+    pub(super) boot: usize,
+    pub(super) seed: u64,
+    pub(super) max_iters: u64,
 }
 
+/// A solution and the uncertainty of its gait.
+pub(super) struct Solved {
+    pub(super) solution: FitSolution,
+    pub(super) uncertainty: GaitUncertainty,
+}
+
+/// The report of the gait `x`. `at_minimum` says that `x` is a minimum of
+/// the loss (not held off one by the limits): only there are profile and
+/// bootstrap intervals made, and the residuals checked for outliers.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn solution(
     ctx: &Context<'_, '_>,
     model: &mut TrackModel,
@@ -163,8 +194,9 @@ pub(super) fn solution(
     x: &[f64; NX],
     status: FitStatus,
     iterations: u64,
+    at_minimum: bool,
     warnings: &mut Vec<String>,
-) -> Result<FitSolution> {
+) -> Result<Solved> {
     let n = model.len();
     let mut r = vec![0.0; n];
     let mut jac = vec![0.0; n * NX];
@@ -180,6 +212,65 @@ pub(super) fn solution(
         .constraint
         .map(|c| Verdict::new(ctx.skel, &ws, c.limits));
     let stats = statistics(model, spec, x, &r, &jac);
+    identification_warnings(spec, x, &stats, warnings);
+    if at_minimum && spec.loss == Loss::Linear {
+        warnings.extend(outlier_warning(&r, model.chord));
+    }
+    let method = if at_minimum { ctx.ci } else { CiMethod::Wald };
+    let (ci95, uncertainty) = intervals(ctx, model, spec, x, cost, &r, &stats, method, warnings)?;
+    let ci = |j: usize| ci95[j].map(|[a, b]| [to_file(j, a), to_file(j, b)]);
+    let solution = FitSolution {
+        theta_max_deg: x[0].to_degrees(),
+        nc: x[1],
+        ns: x[2],
+        delta_deg: x[3].to_degrees(),
+        phase: x[4],
+        period_s: x[5],
+        nrmse,
+        rmse_mm,
+        error_by_amplitude: 2.0 * nrmse,
+        cost,
+        status,
+        feasible: verdict.as_ref().map(|v| v.feasible),
+        active_regions: verdict
+            .as_ref()
+            .map(|v| v.binding_regions(BINDING_TOL))
+            .unwrap_or_default(),
+        peak_strain,
+        ci95: Ci95 {
+            theta_max_deg: ci(0),
+            nc: ci(1),
+            ns: ci(2),
+            delta_deg: ci(3),
+            phase: ci(4),
+            period_s: ci(5),
+        },
+        ci_method: method,
+        correlation: Correlation {
+            names: stats
+                .corr_names
+                .iter()
+                .map(|&j| UNKNOWN_NAMES[j].to_string())
+                .collect(),
+            matrix: stats.corr,
+        },
+        iterations,
+        verdict,
+    };
+    Ok(Solved {
+        solution,
+        uncertainty,
+    })
+}
+
+/// Warnings of unknowns the track does not identify, identifies poorly,
+/// or that sit at a bound.
+fn identification_warnings(
+    spec: &RunSpec,
+    x: &[f64; NX],
+    stats: &Stats,
+    warnings: &mut Vec<String>,
+) {
     for &j in &stats.unidentified {
         warnings.push(format!(
             "{} is not identified by this track (the Jacobian is rank-deficient: the data fix only a combination of it with other unknowns); its ci95 is null and the others' are conditional on it. Fix it (--fix {}=VALUE) if you know it",
@@ -209,43 +300,72 @@ pub(super) fn solution(
             }
         }
     }
-    let ci = |j: usize| stats.ci95[j].map(|[a, b]| [to_file(j, a), to_file(j, b)]);
-    Ok(FitSolution {
-        theta_max_deg: x[0].to_degrees(),
-        nc: x[1],
-        ns: x[2],
-        delta_deg: x[3].to_degrees(),
-        phase: x[4],
-        period_s: x[5],
-        nrmse,
-        rmse_mm,
-        error_by_amplitude: 2.0 * nrmse,
+}
+
+/// The 95% intervals by `method` (internal units) and the gait's
+/// uncertainty: the bootstrap refits, else Normal(x, Wald covariance).
+#[allow(clippy::too_many_arguments)]
+fn intervals(
+    ctx: &Context<'_, '_>,
+    model: &TrackModel,
+    spec: &RunSpec,
+    x: &[f64; NX],
+    cost: f64,
+    r: &[f64],
+    stats: &Stats,
+    method: CiMethod,
+    warnings: &mut Vec<String>,
+) -> Result<([Option<[f64; 2]>; NX], GaitUncertainty)> {
+    let normal = GaitUncertainty::Normal {
+        mean: gait_of(x),
+        cov: (0..5).map(|a| stats.cov[a][..5].to_vec()).collect(),
+    };
+    let half: [Option<f64>; NX] =
+        std::array::from_fn(|j| stats.ci95[j].map(|[a, b]| 0.5 * (b - a)));
+    let start = ci::Start {
+        x: *x,
         cost,
-        status,
-        feasible: verdict.as_ref().map(|v| v.feasible),
-        active_regions: verdict
-            .as_ref()
-            .map(|v| v.binding_regions(BINDING_TOL))
-            .unwrap_or_default(),
-        peak_strain,
-        ci95: Ci95 {
-            theta_max_deg: ci(0),
-            nc: ci(1),
-            ns: ci(2),
-            delta_deg: ci(3),
-            phase: ci(4),
-            period_s: ci(5),
-        },
-        correlation: Correlation {
-            names: stats
-                .corr_names
-                .iter()
-                .map(|&j| UNKNOWN_NAMES[j].to_string())
-                .collect(),
-            matrix: stats.corr,
-        },
-        iterations,
-        verdict,
+        r,
+        s2: stats.s2,
+        tq: stats.tq,
+        half,
+        max_iters: ctx.max_iters,
+    };
+    match method {
+        CiMethod::Wald => Ok((stats.ci95, normal)),
+        CiMethod::Profile => Ok((ci::profile(model, spec, &start)?, normal)),
+        CiMethod::Bootstrap => {
+            let boot = ci::bootstrap(model, spec, &start, ctx.boot, ctx.seed)?;
+            if boot.unconverged > 0 {
+                warnings.push(format!(
+                    "{} of {} bootstrap refits did not converge within {} iterations; they are kept at their last iterate",
+                    boot.unconverged, ctx.boot, ctx.max_iters
+                ));
+            }
+            let ci = std::array::from_fn(|j| half[j].map(|_| boot.percentile(j)));
+            let samples = boot.x.iter().map(gait_of).collect();
+            Ok((ci, GaitUncertainty::Samples(samples)))
+        }
+    }
+}
+
+/// Robust residual scale over RMS below which [`outlier_warning`] warns.
+const OUTLIER_RATIO: f64 = 0.67;
+
+/// With least squares: a warning when the robust scale of the residuals
+/// `r` (1.4826 x their median absolute value, sigma for Normal noise) is
+/// below [`OUTLIER_RATIO`] of their RMS, the mark of a few large outliers
+/// that least squares lets pull the fit.
+fn outlier_warning(r: &[f64], chord: f64) -> Option<String> {
+    let rms = (r.iter().map(|v| v * v).sum::<f64>() / r.len().max(1) as f64).sqrt();
+    let robust = robust_scale(r) / 1.345;
+    // Residuals at solver precision (a noise-free track) say nothing.
+    (rms > 1e-7 && robust < OUTLIER_RATIO * rms).then(|| {
+        format!(
+            "the residuals have outliers: their robust scale (1.4826 x MAD) is {:.3} mm against an RMS of {:.3} mm, so a few samples pull the least-squares fit and its intervals; refit with --loss huber",
+            robust * chord,
+            rms * chord
+        )
     })
 }
 
