@@ -12,6 +12,7 @@ mod envelope_objective;
 mod feasibility;
 mod findings;
 mod fit;
+mod fit_ci;
 mod hydro;
 mod irjp;
 mod layers;
