@@ -188,6 +188,49 @@ pub enum InputError {
         /// Tolerance (mm).
         tol: f64,
     },
+    /// A rest coordinate beyond any fin's size (squared lengths would
+    /// overflow, and no fin is that large).
+    #[error("radial {radial}, joint {joint}: {axis} = {value:e} mm is beyond the +-{max:e} mm a coordinate may be (see docs/reference-exit-codes.md#limits-of-the-counts); coordinates are millimetres")]
+    CoordinateTooLarge {
+        /// Radial number.
+        radial: u32,
+        /// Joint number.
+        joint: u32,
+        /// The axis (`x`, `y`, `z`).
+        axis: String,
+        /// The value found (mm).
+        value: f64,
+        /// The limit (mm).
+        max: f64,
+    },
+    /// A radial whose joint 0 is not its joint nearest the body.
+    #[error("radial {radial}: joint {joint} (x = {x} mm) is nearer the body than the root joint 0 (x = {root_x} mm): number each radial's joints from the fin root outward (is the radial reversed?)")]
+    RootNotInnermost {
+        /// Radial number.
+        radial: u32,
+        /// A joint nearer the body than joint 0.
+        joint: u32,
+        /// Its x (mm).
+        x: f64,
+        /// The x of joint 0 (mm).
+        root_x: f64,
+    },
+    /// Two radials cross each other in the rest pose.
+    #[error("radial {radial}, segment {segment} crosses radial {other}, segment {other_segment} in the rest pose near (x, y) = ({x:.3}, {y:.3}) mm: radials of a fin do not cross; fix the joint order or pass --allow-crossing-radials")]
+    CrossingRadials {
+        /// Radial number.
+        radial: u32,
+        /// Its segment (1-based).
+        segment: u32,
+        /// The radial it crosses.
+        other: u32,
+        /// That radial's segment.
+        other_segment: u32,
+        /// The crossing point, x (mm).
+        x: f64,
+        /// The crossing point, y (mm).
+        y: f64,
+    },
     /// A TOML document could not be parsed or has unknown/missing keys.
     #[error("{0}")]
     Toml(String),
@@ -364,6 +407,32 @@ pub enum InputError {
         lowest: f64,
         /// That load as a percentage of the peak.
         lowest_percent: f64,
+    },
+    /// The extensometer never reads above its first value.
+    #[error("the displacement never rises above its first value {first} mm (largest {largest} mm): a reversed or stuck extensometer? check the displacement column and its sign (extension positive)")]
+    DisplacementNeverRises {
+        /// First displacement (mm).
+        first: f64,
+        /// Largest displacement (mm).
+        largest: f64,
+    },
+    /// A strain no tissue reaches: the gauge length is too small.
+    #[error("displacement {displacement} mm over the gauge length {gauge} mm is a strain of {strain:e}, beyond the {max} a record may reach: give the gauge length in mm")]
+    StrainTooLarge {
+        /// The strain (fraction).
+        strain: f64,
+        /// The displacement from the first row (mm).
+        displacement: f64,
+        /// The gauge length (mm).
+        gauge: f64,
+        /// The limit (fraction).
+        max: f64,
+    },
+    /// The failure point lies at or below the starting displacement.
+    #[error("the failure strain is {strain}, not above zero: the displacement at failure is not above its first value; check the displacement column")]
+    FailureStrainNotPositive {
+        /// The failure strain (fraction).
+        strain: f64,
     },
     /// A record has too few rows to find a peak and a failure.
     #[error("the record has {rows} data row(s): a tensile test needs at least {min}")]

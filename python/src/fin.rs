@@ -66,7 +66,13 @@ impl Skeleton {
     #[pyo3(signature = (path, max_rest_z=None))]
     fn from_csv(py: Python<'_>, path: PathBuf, max_rest_z: Option<f64>) -> PyResult<Skeleton> {
         let checksum = fnv1a64(&lib(read(&path))?);
-        let (inner, warnings) = lib(read_skeleton(&path, SkeletonOptions { max_rest_z }))?;
+        let (inner, warnings) = lib(read_skeleton(
+            &path,
+            SkeletonOptions {
+                max_rest_z,
+                ..SkeletonOptions::default()
+            },
+        ))?;
         Skeleton::new(py, inner, path, checksum, warnings)
     }
 

@@ -5,8 +5,8 @@ use super::irjp::parse_pair;
 use super::progress::with_bar;
 use super::simulate::{load, SkeletonInput};
 use clap::{Args, Subcommand};
-use raygait::analysis::sensitivity::sobol::{parse_ranges, MorrisSettings, SobolSettings};
-use raygait::analysis::sensitivity::{FinSpec, LocalSettings, MapObjective, Output};
+use raygait::analysis::sensitivity::sobol::{parse_ranges, Factor, MorrisSettings, SobolSettings};
+use raygait::analysis::sensitivity::{Base, FinSpec, LocalSettings, MapObjective, Output};
 use raygait::model::gait::Gait;
 use raygait::model::regions::RegionSet;
 use raygait::studies::experiments::{
@@ -187,6 +187,27 @@ pub struct MorrisArgs {
     seed: u64,
 }
 
+/// The domain warning of a global study for its most curled gait: the
+/// largest |theta_max| and |delta| its ranges reach, on the base skeleton
+/// (a preset's is generated at its base inputs).
+fn warn_global_domain(spec: &FinSpec, factors: &[Factor]) -> anyhow::Result<()> {
+    let widest = |name: &str, base: f64| {
+        factors
+            .iter()
+            .filter(|f| f.name == name)
+            .fold(base.abs(), |m, f| m.max(f.lo.abs()).max(f.hi.abs()))
+            .to_radians()
+    };
+    let mut gait = spec.gait;
+    gait.theta_max = widest("theta_max", gait.theta_max.to_degrees());
+    gait.delta = widest("delta", gait.delta.to_degrees());
+    match &spec.base {
+        Base::Skeleton(skel, _) => super::warn_domain(skel, &gait),
+        Base::Synth(p) => super::warn_domain(&raygait::synth::skeleton::generate(p)?, &gait),
+    }
+    Ok(())
+}
+
 /// Runs a `sensitivity` subcommand.
 pub fn run(c: SensitivityCmd) -> anyhow::Result<ExitCode> {
     let lines = match c {
@@ -196,6 +217,7 @@ pub fn run(c: SensitivityCmd) -> anyhow::Result<ExitCode> {
             settings.samples = a.gait.steps;
             settings.pivot = a.pivot;
             settings.objective = a.objective;
+            super::warn_domain(&skel, &settings.gait);
             let regions = a.regions.read()?;
             let oracle = default_oracle(&settings.gait, settings.samples);
             let (rep, lines) = run_local(
@@ -221,6 +243,7 @@ pub fn run(c: SensitivityCmd) -> anyhow::Result<ExitCode> {
                 seed: a.seed,
             };
             let spec = a.model.spec()?;
+            warn_global_domain(&spec, &factors)?;
             let oracle = default_oracle(&spec.gait, spec.samples);
             with_bar("evaluations", |progress| {
                 run_sobol(
@@ -242,6 +265,7 @@ pub fn run(c: SensitivityCmd) -> anyhow::Result<ExitCode> {
                 seed: a.seed,
             };
             let spec = a.model.spec()?;
+            warn_global_domain(&spec, &factors)?;
             let oracle = default_oracle(&spec.gait, spec.samples);
             with_bar("evaluations", |progress| {
                 run_morris(

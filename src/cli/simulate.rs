@@ -19,8 +19,12 @@ pub struct SkeletonInput {
     pub skeleton: PathBuf,
     /// Largest |rest z| (mm) flattened with a warning; larger is refused.
     /// Default: 1% of the chord.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub max_rest_z: Option<f64>,
+    /// Radials that cross each other in the rest pose are a warning, not an
+    /// error.
+    #[arg(long)]
+    pub allow_crossing_radials: bool,
 }
 
 #[derive(Args)]
@@ -94,6 +98,7 @@ pub fn load(a: &SkeletonInput) -> anyhow::Result<(raygait::Skeleton, Vec<String>
         &a.skeleton,
         SkeletonOptions {
             max_rest_z: a.max_rest_z,
+            allow_crossing: a.allow_crossing_radials,
         },
     )?;
     for w in &warnings {

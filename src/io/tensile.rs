@@ -55,7 +55,7 @@
 //! polygon = [[0, 0], [0.45, 0], [0.45, 0.25], [0, 0.25]]
 //! ```
 
-use crate::analysis::tensile::{LimitsReport, Sample, Sites, MIN_ROWS};
+use crate::analysis::tensile::{LimitsReport, Sample, Sites, MAX_STRAIN, MIN_ROWS};
 use crate::error::{Error, InputError, Location, Result};
 use crate::io::read_text;
 use crate::model::regions::{Region, RegionSet};
@@ -200,13 +200,17 @@ fn split_unit(cell: &str) -> (String, Option<String>) {
             }
         }
     }
-    // A short alphabetic suffix is taken as a unit even when unknown, so
-    // `load_lbf` is refused rather than read as newtons.
+    // An alphabetic suffix is taken as a unit even when unknown, so
+    // `load_lbf` and `displacement_inches` are refused rather than read as
+    // newtons and millimetres; a suffix that changes the column's role
+    // (`displacement_crosshead`) is part of the name.
     if let Some((name, unit)) = c.rsplit_once(['_', ' ']) {
         let known = UNITS.iter().flat_map(|u| u.iter()).any(|(u, _)| *u == unit);
-        let unit_like = (1..=3).contains(&unit.chars().count())
+        let unit_like = !unit.is_empty()
             && unit.chars().all(char::is_alphabetic)
-            && role_of(unit).is_none();
+            && role_of(unit).is_none()
+            && role_of(name).is_some()
+            && role_of(&c) == role_of(name);
         if known || unit_like {
             return (name.trim().to_string(), Some(unit.to_string()));
         }
@@ -398,6 +402,7 @@ pub fn parse_record(bytes: &[u8], path: &Path, sidecar: Option<&Descriptors>) ->
             ))
         }
     };
+    check_displacement(&disp, &lines, gauge, path)?;
     Ok(Sample {
         file: path.to_path_buf(),
         gauge_length_mm: gauge,
@@ -409,6 +414,33 @@ pub fn parse_record(bytes: &[u8], path: &Path, sidecar: Option<&Descriptors>) ->
         displacement_mm: disp,
         lines,
     })
+}
+
+/// Refuses a record whose extensometer never reads above its first row (a
+/// reversed or stuck extensometer), at that row, and one whose strain
+/// passes [`MAX_STRAIN`] (a gauge length too small), at the row that does.
+fn check_displacement(disp: &[f64], lines: &[usize], gauge: f64, path: &Path) -> Result<()> {
+    let d0 = disp[0];
+    let largest = disp.iter().copied().fold(d0, f64::max);
+    if largest <= d0 {
+        let what = InputError::DisplacementNeverRises { first: d0, largest };
+        return Err(Error::input(path, Some(lines[0]), what));
+    }
+    let far = |i: &usize| (disp[*i] - d0).abs();
+    let worst = (0..disp.len())
+        .max_by(|a, b| far(a).total_cmp(&far(b)))
+        .unwrap_or(0);
+    let strain = (disp[worst] - d0) / gauge;
+    if strain.is_nan() || strain.abs() > MAX_STRAIN {
+        let what = InputError::StrainTooLarge {
+            strain,
+            displacement: disp[worst] - d0,
+            gauge,
+            max: MAX_STRAIN,
+        };
+        return Err(Error::input(path, Some(lines[worst]), what));
+    }
+    Ok(())
 }
 
 /// Text in TOML that may be written as a string or a whole number.

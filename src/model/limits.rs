@@ -32,6 +32,9 @@ pub const MAX_REGIONS: usize = 1000;
 pub const MAX_JOINTS: usize = 100_000;
 /// Bytes of any one input file: the shipped inputs are all under 1 MB.
 pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+/// Largest |coordinate| (mm) of a skeleton joint: 1 km, a thousand times
+/// any fin; far below where squared lengths overflow (about 1e154).
+pub const MAX_COORDINATE_MM: f64 = 1e6;
 /// Memory one job may allocate for its arrays, before the machine's own
 /// available memory (whichever is smaller).
 pub const MAX_JOB_BYTES: u64 = 16 << 30;

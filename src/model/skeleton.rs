@@ -37,8 +37,11 @@ pub struct JointRow {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SkeletonOptions {
     /// Largest |rest z| (mm) that is flattened with a warning; above it the
-    /// table is refused. `None`: 1% of the chord.
+    /// table is refused. `None`: 1% of the chord. Finite and >= 0.
     pub max_rest_z: Option<f64>,
+    /// Radials that cross each other in the rest pose are a warning instead
+    /// of an error.
+    pub allow_crossing: bool,
 }
 
 /// A cross-brace link between joint (r, s) and joint (r+1, s).
@@ -88,6 +91,12 @@ impl Skeleton {
         opts: SkeletonOptions,
     ) -> Result<(Skeleton, Vec<String>)> {
         let err = |line: usize, what| Error::input(file, (line > 0).then_some(line), what);
+        if let Some(tol) = opts.max_rest_z.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+            return Err(Error::setting(
+                "max-rest-z",
+                format!("{tol} mm: the flatness tolerance must be a finite number >= 0"),
+            ));
+        }
         let mut by_radial: BTreeMap<u32, BTreeMap<u32, JointRow>> = BTreeMap::new();
         for row in rows {
             let joints = by_radial.entry(row.radial).or_default();
@@ -179,7 +188,62 @@ impl Skeleton {
             .map(|r| r.iter().map(|j| (j.position, j.line)).collect())
             .collect();
         let skel = Self::build(&chains, file)?;
+        if let Some(c) = skel.first_crossing() {
+            let line = radials[c.radial - 1][c.segment].line;
+            let what = InputError::CrossingRadials {
+                radial: c.radial as u32,
+                segment: c.segment as u32,
+                other: c.other as u32,
+                other_segment: c.other_segment as u32,
+                x: c.at.x,
+                y: c.at.y,
+            };
+            if !opts.allow_crossing {
+                return Err(err(line, what));
+            }
+            warnings.push(format!("{}:{line}: {what}", file.display()));
+        }
         Ok((skel, warnings))
+    }
+
+    /// The first pair of segments of different radials that cross in the
+    /// rest pose (a proper crossing: touching ends do not count), found by
+    /// a sweep over the segments sorted by their smallest x.
+    fn first_crossing(&self) -> Option<Crossing> {
+        let mut segs: Vec<(usize, usize, Point2<f64>, Point2<f64>)> = Vec::new();
+        for r in 1..=self.radials() {
+            let c = self.radial_joints(r);
+            for s in 1..c.len() {
+                segs.push((r, s, c[s - 1].xy(), c[s].xy()));
+            }
+        }
+        segs.sort_by(|a, b| a.2.x.min(a.3.x).total_cmp(&b.2.x.min(b.3.x)));
+        for (i, &(r, s, a, b)) in segs.iter().enumerate() {
+            let x_hi = a.x.max(b.x);
+            for &(q, t, c, d) in segs[i + 1..]
+                .iter()
+                .take_while(|g| g.2.x.min(g.3.x) <= x_hi)
+            {
+                if q == r {
+                    continue;
+                }
+                if let Some(at) = proper_crossing(a, b, c, d) {
+                    let ((radial, segment), (other, other_segment)) = if r < q {
+                        ((r, s), (q, t))
+                    } else {
+                        ((q, t), (r, s))
+                    };
+                    return Some(Crossing {
+                        radial,
+                        segment,
+                        other,
+                        other_segment,
+                        at,
+                    });
+                }
+            }
+        }
+        None
     }
 
     /// Builds a skeleton from radials given as joint chains (mm), root first.
@@ -236,6 +300,7 @@ impl Skeleton {
         let mut lengths = Vec::new();
         let mut betas = Vec::new();
         for (r, chain) in chains.iter().enumerate() {
+            check_radial(chain, r as u32 + 1, file)?;
             for (j, &(p, line)) in chain.iter().enumerate() {
                 let flat = Point3::new(p.x, p.y, 0.0);
                 if j > 0 {
@@ -435,6 +500,71 @@ pub fn tip_radial(skel: &Skeleton) -> usize {
         }
     }
     best
+}
+
+/// Two segments of different radials that cross (1-based numbers).
+struct Crossing {
+    radial: usize,
+    segment: usize,
+    other: usize,
+    other_segment: usize,
+    at: Point2<f64>,
+}
+
+/// The point where segments ab and cd cross, when each has the other's ends
+/// strictly on opposite sides.
+fn proper_crossing(
+    a: Point2<f64>,
+    b: Point2<f64>,
+    c: Point2<f64>,
+    d: Point2<f64>,
+) -> Option<Point2<f64>> {
+    let side = |p: Point2<f64>, q: Point2<f64>, o: Point2<f64>| {
+        (q.x - p.x) * (o.y - p.y) - (q.y - p.y) * (o.x - p.x)
+    };
+    let (sa, sb) = (side(c, d, a), side(c, d, b));
+    let (sc, sd) = (side(a, b, c), side(a, b, d));
+    (sa * sb < 0.0 && sc * sd < 0.0).then(|| a + (b - a) * (sa / (sa - sb)))
+}
+
+/// Refuses a joint beyond [`limits::MAX_COORDINATE_MM`] and a radial whose
+/// joint 0 is not its joint nearest the body (smallest x): a radial
+/// numbered from the margin inward would be driven from its tip.
+fn check_radial(chain: &[(Point3<f64>, usize)], radial: u32, file: &Path) -> Result<()> {
+    let at = |line: usize, what| Error::input(file, (line > 0).then_some(line), what);
+    let max = limits::MAX_COORDINATE_MM;
+    for (j, &(p, line)) in chain.iter().enumerate() {
+        for (axis, value) in [("x", p.x), ("y", p.y), ("z", p.z)] {
+            if value.is_nan() || value.abs() > max {
+                let axis = axis.into();
+                let joint = j as u32;
+                let what = InputError::CoordinateTooLarge {
+                    radial,
+                    joint,
+                    axis,
+                    value,
+                    max,
+                };
+                return Err(at(line, what));
+            }
+        }
+    }
+    let (root, root_line) = chain[0];
+    let inner = chain
+        .iter()
+        .enumerate()
+        .skip(1)
+        .find(|(_, j)| j.0.x < root.x);
+    if let Some((joint, &(p, _))) = inner {
+        let what = InputError::RootNotInnermost {
+            radial,
+            joint: joint as u32,
+            x: p.x,
+            root_x: root.x,
+        };
+        return Err(at(root_line, what));
+    }
+    Ok(())
 }
 
 /// Reads a joint table from `path` (see [`parse_joint_table`]).

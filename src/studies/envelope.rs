@@ -38,6 +38,7 @@ impl Study {
             &skel_path,
             SkeletonOptions {
                 max_rest_z: setup.max_rest_z,
+                ..SkeletonOptions::default()
             },
         )?;
         let set = RegionSet::read(&reg_path)?;

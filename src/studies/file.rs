@@ -69,6 +69,12 @@ impl ProblemFile {
                 },
             ));
         }
-        read_skeleton(&full, SkeletonOptions { max_rest_z })
+        read_skeleton(
+            &full,
+            SkeletonOptions {
+                max_rest_z,
+                ..SkeletonOptions::default()
+            },
+        )
     }
 }

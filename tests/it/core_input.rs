@@ -163,6 +163,7 @@ fn non_flat_rest_pose_is_refused_above_tolerance_and_warned_below() {
         &p,
         SkeletonOptions {
             max_rest_z: Some(50.0),
+            ..SkeletonOptions::default()
         },
     )
     .expect("accepted with a looser tolerance");

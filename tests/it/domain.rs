@@ -72,9 +72,9 @@ fn wave_numbers_and_phases_outside_the_domain_are_refused_not_fed_to_sin() {
 }
 
 #[test]
-fn a_skeleton_whose_strains_overflow_is_an_error_not_a_feasible_verdict() {
+fn a_skeleton_whose_strains_would_overflow_is_refused_at_its_line_not_given_a_verdict() {
     // The shipped cownose skeleton scaled by 1e200: every length squared
-    // overflows, so every strain is NaN.
+    // would overflow, so every strain would be NaN.
     let text = std::fs::read_to_string(crate::common::shipped("data/skeletons/cownose.csv"))
         .expect("read");
     let mut scaled = String::new();
@@ -106,7 +106,18 @@ fn a_skeleton_whose_strains_overflow_is_an_error_not_a_feasible_verdict() {
         &["--regions", "data/regions/cownose.toml", "--json"],
     );
     assert_eq!(code, 1, "{out}{err}");
-    assert!(err.contains("non-finite"), "{err}");
+    let first_row = text
+        .lines()
+        .position(|l| l.starts_with("1,0,"))
+        .expect("radial 1, joint 0")
+        + 1;
+    assert!(
+        err.contains(&format!(
+            "{}:{first_row}: radial 1, joint 0: x = ",
+            path.display()
+        )) && err.contains("beyond the +-1e6 mm"),
+        "{err}"
+    );
     assert!(
         !out.contains("feasible"),
         "no verdict may be printed: {out}"
@@ -171,6 +182,58 @@ fn a_gait_that_folds_the_fin_over_itself_is_warned_about_and_a_physical_one_is_n
             "0.5",
             "--frequency",
             "1",
+        ],
+        None,
+    );
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(err.contains("warning: the margin curls 104 deg"), "{err}");
+}
+
+#[test]
+fn sensitivity_commands_warn_when_their_gaits_fold_the_fin() {
+    let dir = temp_dir("sensitivity-curl");
+    let local = |theta: &str| {
+        raygait(
+            &[
+                "sensitivity",
+                "local",
+                "--skeleton",
+                "data/skeletons/cownose.csv",
+                "--theta-max",
+                theta,
+                "--delta",
+                "0",
+                "--steps",
+                "16",
+            ],
+            None,
+        )
+    };
+    let (code, out, err) = local("4");
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(err.contains("warning: the margin curls 104 deg"), "{err}");
+    let (code, out, err) = local("1.45");
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(!err.contains("curls"), "{err}");
+    // A Morris study warns for the widest gait of its ranges: theta_max up
+    // to 4 deg with delta 0 curls the cownose margin 26 * 4 = 104 deg.
+    let out_dir = dir.join("morris");
+    let (code, out, err) = raygait(
+        &[
+            "sensitivity",
+            "morris",
+            "--skeleton",
+            "data/skeletons/cownose.csv",
+            "--delta",
+            "0",
+            "--range",
+            "theta_max=1:4,nc=0:0.5",
+            "--trajectories",
+            "2",
+            "--steps",
+            "16",
+            "--out",
+            out_dir.to_str().expect("utf-8"),
         ],
         None,
     );

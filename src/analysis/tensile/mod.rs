@@ -39,6 +39,9 @@ pub const FAILURE_FRACTION: f64 = 0.4;
 
 /// Fewest data rows a record may have.
 pub const MIN_ROWS: usize = 3;
+/// Largest strain (fraction) a record may reach: 1000%, far past any
+/// connective tissue; above it the gauge length is in the wrong unit.
+pub const MAX_STRAIN: f64 = 10.0;
 
 /// One tensile sample: its descriptors and its load-displacement record.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,32 +77,41 @@ impl Sample {
     }
 
     /// The sample's failure point. Refuses a record whose load never rises
-    /// above zero or never drops to 40% of its peak, naming the row.
+    /// above zero or never drops to 40% of its peak, or whose failure strain
+    /// is not above zero, naming the row.
     pub fn failure(&self) -> Result<Failure> {
         let line = |i: usize| self.lines.get(i).copied();
-        detect_failure(&self.strain(), &self.load_n, FAILURE_FRACTION).map_err(|e| match e {
-            NoFailure::NoPeakLoad { largest } => {
-                Error::input(&self.file, line(0), InputError::NoPeakLoad { largest })
-            }
-            NoFailure::NeverDrops {
-                peak_index,
-                lowest_index,
-            } => {
-                let peak = self.load_n[peak_index];
-                let lowest = self.load_n[lowest_index];
-                Error::input(
-                    &self.file,
-                    line(self.lines.len().saturating_sub(1)),
-                    InputError::NoFailure {
-                        percent: 100.0 * FAILURE_FRACTION,
-                        peak,
-                        peak_line: line(peak_index).unwrap_or(0),
-                        lowest,
-                        lowest_percent: 100.0 * lowest / peak,
-                    },
-                )
-            }
-        })
+        let f = detect_failure(&self.strain(), &self.load_n, FAILURE_FRACTION).map_err(
+            |e| match e {
+                NoFailure::NoPeakLoad { largest } => {
+                    Error::input(&self.file, line(0), InputError::NoPeakLoad { largest })
+                }
+                NoFailure::NeverDrops {
+                    peak_index,
+                    lowest_index,
+                } => {
+                    let peak = self.load_n[peak_index];
+                    let lowest = self.load_n[lowest_index];
+                    Error::input(
+                        &self.file,
+                        line(self.lines.len().saturating_sub(1)),
+                        InputError::NoFailure {
+                            percent: 100.0 * FAILURE_FRACTION,
+                            peak,
+                            peak_line: line(peak_index).unwrap_or(0),
+                            lowest,
+                            lowest_percent: 100.0 * lowest / peak,
+                        },
+                    )
+                }
+            },
+        )?;
+        if f.failure_strain.is_nan() || f.failure_strain <= 0.0 {
+            let strain = f.failure_strain;
+            let what = InputError::FailureStrainNotPositive { strain };
+            return Err(Error::input(&self.file, line(f.failure_index), what));
+        }
+        Ok(f)
     }
 }
 

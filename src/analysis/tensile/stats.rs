@@ -12,7 +12,8 @@
 //!
 //! The distributions come from statrs (regularized incomplete beta inside);
 //! none is hand-rolled here. A test that cannot be computed (too few values,
-//! zero variance) is reported as such, never as NaN.
+//! zero variance, a statistic that is not finite) is reported as such, never
+//! as NaN, and no non-finite number reaches statrs.
 
 use serde::Serialize;
 use statrs::distribution::{ContinuousCDF, FisherSnedecor, StudentsT};
@@ -93,6 +94,12 @@ pub fn welch(a: &[f64], b: &[f64]) -> Result<Welch, String> {
     }
     let t = (ma - mb) / se2.sqrt();
     let df = se2 * se2 / (qa * qa / (a.len() - 1) as f64 + qb * qb / (b.len() - 1) as f64);
+    // statrs panics on a NaN statistic inside its incomplete beta.
+    if !(se2.is_finite() && t.is_finite() && df.is_finite() && df > 0.0) {
+        return Err(format!(
+            "not computed: t = {t} with df = {df} is not finite (failure strains too large?)"
+        ));
+    }
     let dist = StudentsT::new(0.0, 1.0, df)
         .map_err(|e| format!("not computed: Student's t with df = {df}: {e}"))?;
     Ok(Welch {
@@ -153,6 +160,11 @@ pub fn anova(groups: &[&[f64]]) -> Result<Anova, String> {
     }
     let (d1, d2) = (k - 1, n - k);
     let f = (ssb / d1 as f64) / (ssw / d2 as f64);
+    if !(ssb.is_finite() && ssw.is_finite() && f.is_finite()) {
+        return Err(format!(
+            "not computed: F = {f} is not finite (failure strains too large?)"
+        ));
+    }
     let dist = FisherSnedecor::new(d1 as f64, d2 as f64)
         .map_err(|e| format!("not computed: F({d1}, {d2}): {e}"))?;
     Ok(Anova {

@@ -3,6 +3,7 @@
 //! bounded before anything is allocated (`limits`); messages a person can
 //! act on (`messages`).
 
+mod inputs;
 mod limits;
 mod messages;
 mod outputs;
