@@ -38,8 +38,12 @@ struct OneGaitArgs {
     skeleton: Option<PathBuf>,
     /// Largest |rest z| (mm) flattened with a warning; larger is refused.
     /// Default: 1% of the chord.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     max_rest_z: Option<f64>,
+    /// Radials that cross each other in the rest pose are a warning, not an
+    /// error.
+    #[arg(long)]
+    allow_crossing_radials: bool,
     #[command(flatten)]
     gait: GaitInput,
     #[command(flatten)]
@@ -120,6 +124,7 @@ fn one_gait(a: OneGaitArgs) -> anyhow::Result<ExitCode> {
     let input = SkeletonInput {
         skeleton: a.skeleton.context("--skeleton is required")?,
         max_rest_z: a.max_rest_z,
+        allow_crossing_radials: a.allow_crossing_radials,
     };
     let (skel, _) = load(&input)?;
     let settings = HydroSettings {

@@ -2,8 +2,10 @@
 //!
 //! [`problem`] reads a problem TOML and runs it; it is the only module that
 //! knows every problem kind. [`swap`] is the paper's swap study (section
-//! 3.3); [`experiments`] holds the IRJP, sensitivity and transplant jobs;
-//! [`envelope`] and [`tensile`] are the runs that read their inputs and
+//! 3.3); [`experiments`] holds the IRJP and sensitivity jobs; [`transplant`]
+//! is the planform perturbation (section 3.3, figures 7 and 11);
+//! [`findings`] checks every published finding under a criterion written
+//! in its problem file; [`envelope`] and [`tensile`] are the runs that read their inputs and
 //! write their files and figures.
 //!
 //! May use: every layer below it (`analysis`, `io`, `plot` and their
@@ -12,7 +14,9 @@
 pub mod envelope;
 pub mod experiments;
 pub mod file;
+pub mod findings;
 pub mod pareto;
 pub mod problem;
 pub mod swap;
 pub mod tensile;
+pub mod transplant;

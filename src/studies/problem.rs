@@ -41,13 +41,15 @@ pub enum Problem {
     /// An envelope over a grid of two gait inputs (see [`crate::analysis::envelope`]).
     Envelope(EnvelopeSetup),
     /// The paper's planform perturbation (`studies::TransplantProblem`).
-    Transplant(crate::studies::experiments::TransplantProblem),
+    Transplant(crate::studies::transplant::TransplantProblem),
     /// Sobol indices over gait and IRJP factors (`studies::SobolProblem`).
     Sobol(crate::studies::experiments::SobolProblem),
     /// Morris effects over gait and IRJP factors (`studies::MorrisProblem`).
     Morris(crate::studies::experiments::MorrisProblem),
     /// Gait inputs fitted to a tracked fin edge.
     Fit(Box<FitProblem>),
+    /// The paper's findings, each under its criterion (`studies::findings`).
+    Findings(crate::studies::findings::FindingsProblem),
 }
 
 /// `kind = "fit"`: gait inputs fitted to a track, within strain limits when
@@ -248,6 +250,26 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Sobol(p) => run_sobol(lp, p, progress),
         Problem::Morris(p) => run_morris(lp, p, progress),
         Problem::Fit(p) => run_fit(lp, p),
+        Problem::Findings(p) => crate::studies::findings::run_findings(&lp.file, p).map(|(_, l)| l),
+    }
+}
+
+/// Runs a loaded problem whose kind has a JSON report (`findings`) and
+/// returns that report, for `raygait run --json`; refuses the other kinds,
+/// which write their JSON to their output folder.
+pub fn run_problem_json(lp: &LoadedProblem) -> Result<String> {
+    match &lp.problem {
+        Problem::Findings(p) => {
+            let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
+            crate::studies::experiments::json(&report)
+        }
+        _ => Err(Error::input(
+            &lp.file.path,
+            None,
+            InputError::Other(
+                "`run --json` prints the report of `kind = \"findings\"` only; this kind writes its JSON to its output folder".into(),
+            ),
+        )),
     }
 }
 
@@ -318,14 +340,14 @@ fn run_fit(lp: &LoadedProblem, p: &FitProblem) -> Result<Vec<String>> {
 
 fn run_transplant(
     lp: &LoadedProblem,
-    p: &crate::studies::experiments::TransplantProblem,
+    p: &crate::studies::transplant::TransplantProblem,
 ) -> Result<Vec<String>> {
     let source = lp.file.existing("source", &p.source)?;
     let target = lp.file.existing("target", &p.target)?;
     let regions = lp.file.existing("regions", &p.regions)?;
     let dir = lp.file.output_dir(&p.output_dir);
     let oracle = crate::studies::experiments::default_oracle(&p.part1.into(), p.steps);
-    let (_, lines) = crate::studies::experiments::run_transplant(
+    let (_, lines) = crate::studies::transplant::run_transplant(
         p,
         &lp.file.path,
         [&source, &target, &regions],

@@ -39,6 +39,9 @@ pub const FAILURE_FRACTION: f64 = 0.4;
 
 /// Fewest data rows a record may have.
 pub const MIN_ROWS: usize = 3;
+/// Largest strain (fraction) a record may reach: 1000%, far past any
+/// connective tissue; above it the gauge length is in the wrong unit.
+pub const MAX_STRAIN: f64 = 10.0;
 
 /// One tensile sample: its descriptors and its load-displacement record.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,32 +77,41 @@ impl Sample {
     }
 
     /// The sample's failure point. Refuses a record whose load never rises
-    /// above zero or never drops to 40% of its peak, naming the row.
+    /// above zero or never drops to 40% of its peak, or whose failure strain
+    /// is not above zero, naming the row.
     pub fn failure(&self) -> Result<Failure> {
         let line = |i: usize| self.lines.get(i).copied();
-        detect_failure(&self.strain(), &self.load_n, FAILURE_FRACTION).map_err(|e| match e {
-            NoFailure::NoPeakLoad { largest } => {
-                Error::input(&self.file, line(0), InputError::NoPeakLoad { largest })
-            }
-            NoFailure::NeverDrops {
-                peak_index,
-                lowest_index,
-            } => {
-                let peak = self.load_n[peak_index];
-                let lowest = self.load_n[lowest_index];
-                Error::input(
-                    &self.file,
-                    line(self.lines.len().saturating_sub(1)),
-                    InputError::NoFailure {
-                        percent: 100.0 * FAILURE_FRACTION,
-                        peak,
-                        peak_line: line(peak_index).unwrap_or(0),
-                        lowest,
-                        lowest_percent: 100.0 * lowest / peak,
-                    },
-                )
-            }
-        })
+        let f = detect_failure(&self.strain(), &self.load_n, FAILURE_FRACTION).map_err(
+            |e| match e {
+                NoFailure::NoPeakLoad { largest } => {
+                    Error::input(&self.file, line(0), InputError::NoPeakLoad { largest })
+                }
+                NoFailure::NeverDrops {
+                    peak_index,
+                    lowest_index,
+                } => {
+                    let peak = self.load_n[peak_index];
+                    let lowest = self.load_n[lowest_index];
+                    Error::input(
+                        &self.file,
+                        line(self.lines.len().saturating_sub(1)),
+                        InputError::NoFailure {
+                            percent: 100.0 * FAILURE_FRACTION,
+                            peak,
+                            peak_line: line(peak_index).unwrap_or(0),
+                            lowest,
+                            lowest_percent: 100.0 * lowest / peak,
+                        },
+                    )
+                }
+            },
+        )?;
+        if f.failure_strain.is_nan() || f.failure_strain <= 0.0 {
+            let strain = f.failure_strain;
+            let what = InputError::FailureStrainNotPositive { strain };
+            return Err(Error::input(&self.file, line(f.failure_index), what));
+        }
+        Ok(f)
     }
 }
 
@@ -345,6 +357,39 @@ pub struct Analysis {
 /// Analyses `samples` with one sites file per species. Refuses samples of a
 /// species without a sites file, sites the file does not define, two sites
 /// files for one species, and malformed records (naming file and row).
+///
+/// A hand-computed case: loads 0, 10, 20, 3 N over displacements 0..3 mm
+/// peak at row 2; 40% of the peak (8 N) is crossed between rows 2 and 3,
+/// at 12/17 of the way, so the failure strain is (2 + 12/17) mm over the
+/// gauge length.
+///
+/// ```
+/// use raygait::analysis::tensile::{analyze, Sample, Site, Sites};
+/// use std::path::PathBuf;
+/// let sample = |name: &str, gauge: f64| Sample {
+///     file: PathBuf::from(name),
+///     gauge_length_mm: gauge,
+///     species: "demo".into(),
+///     fin: name.into(),
+///     site: "P".into(),
+///     time_s: vec![0.0, 1.0, 2.0, 3.0],
+///     load_n: vec![0.0, 10.0, 20.0, 3.0],
+///     displacement_mm: vec![0.0, 1.0, 2.0, 3.0],
+///     lines: vec![2, 3, 4, 5],
+/// };
+/// let sites = Sites {
+///     species: "demo".into(),
+///     description: String::new(),
+///     sites: vec![Site { name: "P".into(), polygon: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]] }],
+///     source: PathBuf::from("sites.toml"),
+/// };
+/// let a = analyze(&[sample("a.csv", 10.0), sample("b.csv", 20.0)], &[sites])?;
+/// let strain = (2.0 + 12.0 / 17.0) / 10.0;
+/// assert!((a.failures[0].failure_strain - strain).abs() < 1e-12);
+/// assert!((a.failures[1].failure_strain - strain / 2.0).abs() < 1e-12);
+/// assert!((a.report.species[0].mean - 0.75 * strain).abs() < 1e-12);
+/// # Ok::<(), raygait::Error>(())
+/// ```
 pub fn analyze(samples: &[Sample], sites: &[Sites]) -> Result<Analysis> {
     for (i, s) in sites.iter().enumerate() {
         if let Some(o) = sites[..i].iter().find(|o| o.species == s.species) {
