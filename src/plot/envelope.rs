@@ -22,7 +22,9 @@
 use crate::analysis::envelope::{table1, Envelope, EnvelopeConfig};
 use crate::analysis::maxamp::Objective;
 use crate::analysis::maxamp::Param;
-use crate::plot::kit::{de, legend, tick_label, viridis, Chart, ColorBar, Figure, FONT, LARGE};
+use crate::plot::kit::{
+    de, headed, legend, tick_label, viridis, Chart, ColorBar, Figure, FONT, LARGE,
+};
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -366,7 +368,8 @@ impl Figure for Heatmap<'_> {
                 format!(", {}", fixed.join(", "))
             }
         );
-        let root = root.titled(&title, (FONT, LARGE.caption)).map_err(de)?;
+        let caption = "each cell: the best gait at that (x, y) within every region's strain limit; grey: no feasible gait; outlined line: where the largest feasible θmax crosses the contour level";
+        let root = headed(root, &title, caption)?;
         let panels = root.split_evenly((1, 2));
         self.panel(
             &panels[0],

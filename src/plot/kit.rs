@@ -179,6 +179,18 @@ pub fn heading<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Draws [`heading`] (`title` and the `caption` line saying what is drawn)
+/// across the top of `root` and returns the area below it for the chart.
+pub fn headed<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    caption: &str,
+) -> std::result::Result<DrawingArea<DB, Shift>, String> {
+    let (top, body) = root.split_vertically(HEADING_H);
+    heading(&top, title, caption)?;
+    Ok(body)
+}
+
 /// Draws the series legend of `chart` at `at` in the one legend style.
 pub fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
@@ -297,7 +309,7 @@ pub fn tick_label(range: (f64, f64), v: f64) -> String {
 pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A chart of `x` against `y` (value ranges) filling `area`, with
-/// `caption` above it, the axis names `names` (x, y) and a light grid.
+/// `caption` above it (none when empty), the axis names `names` (x, y) and a light grid.
 /// Ticks are labelled by [`tick_label`], about one per 60 px across and
 /// one per 45 px up, so labels never run into each other.
 pub fn xy_chart<'a, DB: DrawingBackend>(
@@ -308,8 +320,11 @@ pub fn xy_chart<'a, DB: DrawingBackend>(
     sizes: Sizes,
 ) -> std::result::Result<Chart<'a, DB>, String> {
     let (w, h) = area.dim_in_pixel();
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, (FONT, sizes.caption))
+    let mut builder = ChartBuilder::on(area);
+    if !caption.is_empty() {
+        builder.caption(caption, (FONT, sizes.caption));
+    }
+    let mut chart = builder
         .margin(14)
         .x_label_area_size(44)
         .y_label_area_size(66)

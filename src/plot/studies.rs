@@ -14,7 +14,7 @@ use crate::analysis::sensitivity::sobol::{MorrisResult, SobolResult};
 use crate::analysis::sensitivity::JointGradient;
 use crate::model::skeleton::Skeleton;
 use crate::plot::kit::{
-    de, draw_lines, fill_quads, flip, heading, legend, link_quads, margin_line, one_scale,
+    de, draw_lines, fill_quads, flip, headed, heading, legend, link_quads, margin_line, one_scale,
     planform, radial_lines, tick_label, viridis, xy_chart, Chart, ColorBar, Figure, PlanformLayout,
     FONT, HEADING_H, NORMAL,
 };
@@ -245,6 +245,8 @@ pub struct Curve {
 pub struct LinePlot {
     /// Title.
     pub title: String,
+    /// The line under the title saying what is drawn.
+    pub caption: String,
     /// x-axis label.
     pub x_label: String,
     /// y-axis label.
@@ -287,9 +289,10 @@ impl Figure for LinePlot {
         }
         let pad = 0.08 * (y1 - y0).max(1e-9);
         let (y0, y1) = (y0 - pad, y1 + pad);
+        let body = headed(root, &self.title, &self.caption)?;
         let mut chart = xy_chart(
-            root,
-            &self.title,
+            &body,
+            "",
             ((x0, x1), (y0, y1)),
             (&self.x_label, &self.y_label),
             NORMAL,
@@ -360,8 +363,15 @@ impl Figure for SobolFigure<'_> {
             .fold(0.0f64, f64::max)
             .max(0.1);
         let pad = 0.06 * (hi - lo);
-        let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, (FONT, NORMAL.caption))
+        let caption = format!(
+            "bars: first-order S1 and total ST index of each factor; whiskers: {:.0}% bootstrap interval ({} resamples); N = {}, {} evaluations",
+            100.0 * self.result.confidence,
+            self.result.bootstrap,
+            self.result.samples,
+            self.result.evaluations
+        );
+        let body = headed(root, &self.title, &caption)?;
+        let mut chart = ChartBuilder::on(&body)
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(60)
@@ -460,9 +470,14 @@ impl Figure for MorrisFigure<'_> {
             .max(1e-12)
             * 1.2;
         let ym = e.iter().map(|v| v.sigma).fold(0.0f64, f64::max).max(1e-12) * 1.2;
+        let caption = format!(
+            "one point per factor: mean |elementary effect| mu* against its SD sigma; {} trajectories on a {}-level grid, {} evaluations",
+            self.result.trajectories, self.result.levels, self.result.evaluations
+        );
+        let body = headed(root, &self.title, &caption)?;
         let mut chart = xy_chart(
-            root,
-            &self.title,
+            &body,
+            "",
             ((0.0, xm), (0.0, ym)),
             (
                 &format!("mu* ({} per factor range)", self.unit),

@@ -4,7 +4,7 @@
 //! Russo et al. (2015), figure 9.
 
 use crate::analysis::tensile::{Failure, Sample, SpeciesReport};
-use crate::plot::kit::{de, heading, viridis, xy_chart, Figure, FONT, HEADING_H, NORMAL};
+use crate::plot::kit::{de, headed, heading, viridis, xy_chart, Figure, FONT, HEADING_H, NORMAL};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -187,8 +187,10 @@ impl Figure for Bars {
     ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(de)?;
         let k = self.bars.len().max(1) as i32;
-        let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, (FONT, 18))
+        let caption =
+            "bar: mean failure strain of the region's samples; whisker: ± 1 SD; n above each bar";
+        let body = headed(root, &self.title, caption)?;
+        let mut chart = ChartBuilder::on(&body)
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(60)

@@ -576,6 +576,7 @@ fn edge_motion(rep: &TransplantReport) -> LinePlot {
     }
     LinePlot {
         title: "Mid-span trailing edge: vertical displacement over one cycle".into(),
+        caption: "z of the trailing-edge margin at half span against phase, for the target, the transplant and part 2; flat lines: the paper's values".into(),
         x_label: "phase (cycles)".into(),
         y_label: "z (mm)".into(),
         curves: vec![
@@ -620,6 +621,7 @@ fn sweep_plot(rep: &TransplantReport) -> Option<LinePlot> {
     }
     Some(LinePlot {
         title: "Largest feasible amplitude against the IRJP angle alpha".into(),
+        caption: "fin-tip peak-to-peak amplitude of the largest gait within the strain limits, per joint-line angle; grey: angles refused".into(),
         x_label: "alpha (deg)".into(),
         y_label: "fin-tip amplitude, peak-to-peak (mm)".into(),
         curves,
