@@ -39,8 +39,10 @@
 //! probabilities of failing first therefore sum to the probability that some
 //! region fails, 1 - p up to Monte Carlo error. They are estimated by
 //! `tissue_draws` seeded Normal draws of T at every gait point, with the
-//! same replicate SE. Each region also reports the probability that it
-//! holds, E_g[Phi((mean_r - peak_r(g)) / sd_r)].
+//! same replicate SE; an exact gait is evaluated once and given
+//! `tissue_draws * points` draws in each of `replicates` keyed groups.
+//! Each region also reports the probability that it holds,
+//! E_g[Phi((mean_r - peak_r(g)) / sd_r)].
 //!
 //! **The level-k verdict as a special case.** Under an exact gait the
 //! verdict at level k ([`Verdict`] with [`Limits::new`]`(skel, set, k)`)
@@ -80,6 +82,36 @@ pub enum GaitUncertainty {
     },
     /// Equally weighted gait samples (at least one), e.g. bootstrap refits.
     Samples(Vec<Gait>),
+}
+
+impl GaitUncertainty {
+    /// The covariance of the gait (5 x 5, order and units of
+    /// [`PARAM_NAMES`], radians inside): `cov` itself, or the sample
+    /// covariance (n - 1 divisor; zero for one sample).
+    pub fn covariance(&self) -> Vec<Vec<f64>> {
+        match self {
+            GaitUncertainty::Normal { cov, .. } => cov.clone(),
+            GaitUncertainty::Samples(s) => {
+                let x: Vec<[f64; N_PARAMS]> = s.iter().map(Gait::to_array).collect();
+                let n = x.len().max(1) as f64;
+                let mean: [f64; N_PARAMS] =
+                    std::array::from_fn(|a| x.iter().map(|v| v[a]).sum::<f64>() / n);
+                let div = (x.len().max(2) - 1) as f64;
+                (0..N_PARAMS)
+                    .map(|a| {
+                        (0..N_PARAMS)
+                            .map(|b| {
+                                x.iter()
+                                    .map(|v| (v[a] - mean[a]) * (v[b] - mean[b]))
+                                    .sum::<f64>()
+                                    / div
+                            })
+                            .collect()
+                    })
+                    .collect()
+            }
+        }
+    }
 }
 
 /// Settings of [`feasible_probability`].
@@ -159,6 +191,36 @@ pub struct Feasibility {
     pub sampled_dimensions: usize,
     /// Per region, in the order of the region file.
     pub regions: Vec<RegionFeasibility>,
+}
+
+impl Feasibility {
+    /// A short human-readable account: the probability with its error,
+    /// and the regions most likely to fail first.
+    pub fn human(&self) -> String {
+        let mut out = format!(
+            "feasible_probability {:.4} +- {:.4} (Monte Carlo SE; {}, {} gait evaluations)",
+            self.feasible_probability,
+            self.feasible_probability_se,
+            self.method,
+            self.gait_evaluations
+        );
+        let mut first: Vec<&RegionFeasibility> = self.regions.iter().collect();
+        first.sort_by(|a, b| {
+            b.fails_first_probability
+                .total_cmp(&a.fails_first_probability)
+        });
+        for r in first
+            .iter()
+            .take(3)
+            .filter(|r| r.fails_first_probability > 0.0)
+        {
+            out.push_str(&format!(
+                "\n  region {} fails first with probability {:.4} +- {:.4}",
+                r.name, r.fails_first_probability, r.fails_first_probability_se
+            ));
+        }
+        out
+    }
 }
 
 /// Probability that a threshold ~ Normal(mean, sd) is at least `peak`:
@@ -244,12 +306,36 @@ pub fn feasible_probability(
         }
         GaitUncertainty::Samples(s) => ("samples", 0, s.len(), s.clone()),
     };
-    let outs = draws
-        .par_iter()
-        .enumerate()
-        .map_init(|| ws.clone(), |w, (i, g)| ctx.point(w, g, i as u64))
-        .collect::<Result<Vec<Vec<f64>>>>()?;
-    let summary = summarise(&outs, groups);
+    let (outs, groups) = if method == "exact" {
+        // One gait: evaluate it once, and give the fails-first counts as
+        // many tissue draws (in `replicates` keyed groups, for their SE)
+        // as a sampled gait would get.
+        let peak = ctx.peaks(&mut ws.clone(), &draws[0])?;
+        let many = Context {
+            tissue_draws: settings.tissue_draws * settings.points,
+            ..ctx
+        };
+        let outs: Vec<Vec<f64>> = (0..settings.replicates as u64)
+            .into_par_iter()
+            .map(|i| many.outputs(&peak, i))
+            .collect();
+        (outs, settings.replicates)
+    } else {
+        let outs = draws
+            .par_iter()
+            .enumerate()
+            .map_init(|| ws.clone(), |w, (i, g)| ctx.point(w, g, i as u64))
+            .collect::<Result<Vec<Vec<f64>>>>()?;
+        (outs, groups)
+    };
+    let mut summary = summarise(&outs, groups);
+    if method == "exact" {
+        // The probabilities of holding are exact: only the fails-first
+        // counts were sampled.
+        for (k, s) in summary.iter_mut().enumerate().take(1 + set.regions.len()) {
+            *s = (outs[0][k], 0.0);
+        }
+    }
     let nr = set.regions.len();
     let mut links = vec![0; nr];
     for &r in &assignment.region_of {
@@ -306,13 +392,25 @@ impl Context<'_> {
     /// One gait point's outputs: [P(feasible | g), P(r holds | g) per
     /// region, fraction of tissue draws in which r fails first per region].
     fn point(&self, ws: &mut Workspace, g: &Gait, index: u64) -> Result<Vec<f64>> {
+        let peak = self.peaks(ws, g)?;
+        Ok(self.outputs(&peak, index))
+    }
+
+    /// The largest peak strain of each region's links at gait `g`.
+    fn peaks(&self, ws: &mut Workspace, g: &Gait) -> Result<Vec<f64>> {
         evaluate(self.skel, ws, g)?;
-        let regions = &self.set.regions;
-        let nr = regions.len();
-        let mut peak = vec![f64::NEG_INFINITY; nr];
+        let mut peak = vec![f64::NEG_INFINITY; self.set.regions.len()];
         for (l, &r) in self.region_of.iter().enumerate() {
             peak[r] = peak[r].max(ws.peak_strain(l));
         }
+        Ok(peak)
+    }
+
+    /// The outputs of [`Context::point`] from the region peaks, tissue
+    /// draws keyed by `index`.
+    fn outputs(&self, peak: &[f64], index: u64) -> Vec<f64> {
+        let regions = &self.set.regions;
+        let nr = regions.len();
         let mut out = vec![0.0; 1 + 2 * nr];
         out[0] = 1.0;
         for (r, reg) in regions.iter().enumerate() {
@@ -337,7 +435,7 @@ impl Context<'_> {
                 out[1 + nr + r] += weight;
             }
         }
-        Ok(out)
+        out
     }
 }
 

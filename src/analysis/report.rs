@@ -133,6 +133,9 @@ pub struct SimulateJson<'a> {
     /// The verdict, when a region file was given.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub verdict: Option<&'a Verdict>,
+    /// The probability that the gait holds, when a region file was given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub feasibility: Option<&'a crate::analysis::feasibility::Feasibility>,
 }
 
 impl Verdict {

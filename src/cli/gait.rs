@@ -131,3 +131,33 @@ pub fn read_gait(path: &Path) -> anyhow::Result<GaitDeg> {
         phase: key(path, obj, &["phase"], Some(0.0))?,
     })
 }
+
+/// The covariance of a gait file's inputs (`gait_covariance`, as
+/// `raygait fit --json` writes it, in degrees and cycles), in radians
+/// inside; `None` when the file has none (the gait is then exact).
+pub fn read_gait_covariance(path: &Path) -> anyhow::Result<Option<Vec<Vec<f64>>>> {
+    let text = raygait::io::read_text(path)
+        .with_context(|| format!("{}: cannot read the gait file", path.display()))?;
+    if !text.trim_start().starts_with('{') {
+        return Ok(None);
+    }
+    let doc: serde_json::Value = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not valid JSON", path.display()))?;
+    let Some(m) = doc.get("gait_covariance").filter(|v| !v.is_null()) else {
+        return Ok(None);
+    };
+    let cov: raygait::analysis::fit::GaitCovariance = serde_json::from_value(m.clone())
+        .with_context(|| {
+            format!(
+                "{}: `gait_covariance` must be {{\"names\": [5 names], \"matrix\": [5 rows of 5 numbers]}}",
+                path.display()
+            )
+        })?;
+    if cov.matrix.len() != 5 || cov.matrix.iter().any(|row| row.len() != 5) {
+        anyhow::bail!(
+            "{}: `gait_covariance.matrix` must be 5 x 5 (theta_max_deg, nc, ns, delta_deg, phase)",
+            path.display()
+        );
+    }
+    Ok(Some(cov.internal()))
+}

@@ -1,6 +1,9 @@
 //! `raygait simulate`: one gait on one skeleton.
 
 use clap::{Args, ValueEnum};
+use raygait::analysis::feasibility::{
+    feasible_probability, Feasibility, FeasibilitySettings, GaitUncertainty,
+};
 use raygait::analysis::report::{SimulateJson, SimulateSummary};
 use raygait::io::report::{links_csv, links_csv_with_regions, positions_csv};
 use raygait::io::write_atomic;
@@ -174,10 +177,15 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
         super::wrote(dir);
     }
     let verdict = regions.as_ref().map(|(_, _, v)| v);
+    let feasibility = match &regions {
+        Some((set, _, _)) => Some(feasibility(&skel, &a, gait, set)?),
+        None => None,
+    };
     if a.json {
         let json = SimulateJson {
             summary: &summary,
             verdict,
+            feasibility: feasibility.as_ref(),
         };
         println!("{}", serde_json::to_string_pretty(&json)?);
     } else {
@@ -185,6 +193,35 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
         if let Some(v) = verdict {
             println!("{}", v.human());
         }
+        if let Some(f) = &feasibility {
+            println!("{}", f.human());
+        }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The probability that the gait holds: under the covariance of a
+/// `--gait FILE` that carries one (`gait_covariance`), else as exact.
+fn feasibility(
+    skel: &raygait::Skeleton,
+    a: &SimulateArgs,
+    gait: raygait::model::gait::Gait,
+    set: &RegionSet,
+) -> anyhow::Result<Feasibility> {
+    let cov = match &a.gait.gait {
+        Some(path) => super::gait::read_gait_covariance(path)?,
+        None => None,
+    };
+    let uncertainty = GaitUncertainty::Normal {
+        mean: gait,
+        cov: cov.unwrap_or_else(|| vec![vec![0.0; 5]; 5]),
+    };
+    let ws = Workspace::uniform(skel, a.steps, EvalOptions::default())?;
+    Ok(feasible_probability(
+        skel,
+        &ws,
+        set,
+        &uncertainty,
+        &FeasibilitySettings::default(),
+    )?)
 }

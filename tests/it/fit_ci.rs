@@ -190,3 +190,100 @@ fn fit_json_names_its_interval_method() {
         assert!(v["ci95"]["nc"].is_array(), "{out}");
     }
 }
+
+#[test]
+fn fit_and_simulate_report_feasible_probability_with_its_monte_carlo_error() {
+    let dir = crate::common::temp_dir("fit-feasibility");
+    let (code, out, err) = raygait(
+        &[
+            "fit",
+            "--skeleton",
+            "data/skeletons/cownose.csv",
+            "--track",
+            "data/tracks/cownose.csv",
+            "--period",
+            "1",
+            "--regions",
+            "data/regions/cownose.toml",
+            "--json",
+        ],
+        None,
+    );
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("one JSON object");
+    let f = &v["feasibility"];
+    let p = f["feasible_probability"].as_f64().expect("probability");
+    let se = f["feasible_probability_se"].as_f64().expect("its error");
+    assert!(p > 0.0 && p < 1.0 && se > 0.0 && se < 0.01, "{f}");
+    assert_eq!(f["method"], "sobol-rqmc");
+    let first: f64 = f["regions"]
+        .as_array()
+        .expect("regions")
+        .iter()
+        .map(|r| r["fails_first_probability"].as_f64().expect("first"))
+        .sum();
+    assert!((first - (1.0 - p)).abs() < 0.02, "{first} vs 1 - {p}");
+    assert_eq!(
+        v["gait_covariance"]["matrix"]
+            .as_array()
+            .expect("rows")
+            .len(),
+        5
+    );
+    // simulate takes the fit's gait and its covariance from the file; the
+    // same gait from flags is exact.
+    let gait = dir.join("fit.json");
+    std::fs::write(&gait, &out).expect("write the fit");
+    let sim = |gait_args: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "--skeleton",
+            "data/skeletons/cownose.csv",
+            "--regions",
+            "data/regions/cownose.toml",
+            "--json",
+        ];
+        args.extend_from_slice(gait_args);
+        let (code, out, err) = raygait(&args, None);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).expect("one JSON object");
+        v["feasibility"].clone()
+    };
+    let from_file = sim(&["--gait", gait.to_str().expect("path")]);
+    assert_eq!(from_file["method"], "sobol-rqmc");
+    let q = from_file["feasible_probability"].as_f64().expect("p");
+    assert!((q - p).abs() < 4.0 * se + 0.01, "simulate {q}, fit {p}");
+    let theta = format!("{}", v["theta_max_deg"]);
+    let (nc, ns, delta) = (
+        format!("{}", v["nc"]),
+        format!("{}", v["ns"]),
+        format!("{}", v["delta_deg"]),
+    );
+    let exact = sim(&[
+        "--theta-max",
+        &theta,
+        "--nc",
+        &nc,
+        "--ns",
+        &ns,
+        "--delta",
+        &delta,
+    ]);
+    assert_eq!(exact["method"], "exact");
+    assert_eq!(exact["feasible_probability_se"], 0.0);
+    let pe = exact["feasible_probability"].as_f64().expect("p");
+    let regions = exact["regions"].as_array().expect("regions");
+    let first: f64 = regions
+        .iter()
+        .map(|r| r["fails_first_probability"].as_f64().expect("first"))
+        .sum();
+    let first_se: f64 = regions
+        .iter()
+        .map(|r| r["fails_first_probability_se"].as_f64().expect("se"))
+        .fold(0.0, f64::max);
+    assert!(
+        first_se > 0.0,
+        "the fails-first counts are sampled: {exact}"
+    );
+    assert!((first - (1.0 - pe)).abs() < 0.01, "{first} vs 1 - {pe}");
+}

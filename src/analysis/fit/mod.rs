@@ -48,10 +48,16 @@ mod stats;
 
 pub use ci::CiMethod;
 pub use model::{gait_of, margin_skeleton, TrackModel};
-pub use report::{Ci95, Correlation, FitCurves, FitOutcome, FitReport, FitSolution, TrackSummary};
+pub use report::{
+    Ci95, Correlation, FitCurves, FitOutcome, FitReport, FitSolution, GaitCovariance, TrackSummary,
+};
 pub use sqp::{FitProgress, FitState, FitStep, BACKOFF};
 
+use crate::analysis::feasibility::{
+    feasible_probability, Feasibility, FeasibilitySettings, GaitUncertainty,
+};
 use crate::error::{Error, Result};
+use crate::model::kinematics::{EvalOptions, Workspace};
 use crate::model::regions::Limits;
 use crate::model::skeleton::Skeleton;
 use crate::model::track::Track;
@@ -442,6 +448,11 @@ pub fn fit_track_with(
         track: TrackSummary::new(track, chosen_x[5]),
         starts: free.starts,
         minima: free.minima,
+        gait_covariance: GaitCovariance::new(&uncertainty),
+        feasibility: match constraint {
+            Some(c) => Some(feasibility(skel, c, settings, &uncertainty)?),
+            None => None,
+        },
     };
     Ok(FitOutcome {
         gait: gait_of(&chosen_x),
@@ -450,6 +461,22 @@ pub fn fit_track_with(
         uncertainty,
         report,
     })
+}
+
+/// The probability that the gait of `uncertainty` holds under the regions
+/// of `c`, its strain sampled as the limits' check samples it.
+fn feasibility(
+    skel: &Skeleton,
+    c: Constraint<'_>,
+    settings: &FitSettings,
+    uncertainty: &GaitUncertainty,
+) -> Result<Feasibility> {
+    let ws = Workspace::uniform(skel, settings.strain_samples, EvalOptions::default())?;
+    let fs = FeasibilitySettings {
+        seed: settings.seed,
+        ..FeasibilitySettings::default()
+    };
+    feasible_probability(skel, &ws, c.limits.regions(), uncertainty, &fs)
 }
 
 /// The stages of a fit that ignore the strain limits.

@@ -4,7 +4,7 @@
 use super::ci::CiMethod;
 use super::model::TrackModel;
 use super::{FitStatus, Loss, NX, SHORT_NAMES, UNKNOWN_NAMES};
-use crate::analysis::feasibility::GaitUncertainty;
+use crate::analysis::feasibility::{Feasibility, GaitUncertainty};
 use crate::error::Result;
 use crate::model::gait::Gait;
 use crate::model::regions::Verdict;
@@ -152,6 +152,64 @@ pub struct FitReport {
     pub starts: usize,
     /// Distinct least-squares minima they reached.
     pub minima: usize,
+    /// Covariance of the returned gait's inputs, from its interval method
+    /// (the bootstrap refits' sample covariance with `--ci bootstrap`,
+    /// else Wald's), in file units.
+    pub gait_covariance: GaitCovariance,
+    /// The probability that the returned gait is feasible under its
+    /// uncertainty and the regions' failure strains; `null` without
+    /// limits.
+    pub feasibility: Option<Feasibility>,
+}
+
+/// A gait covariance in file units (degrees for theta_max and delta,
+/// cycles for the phase): `matrix[a][b]` between `names[a]` and
+/// `names[b]`.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct GaitCovariance {
+    /// `theta_max_deg`, `nc`, `ns`, `delta_deg`, `phase`.
+    pub names: Vec<String>,
+    /// Symmetric, positive semi-definite; zero rows for fixed inputs.
+    pub matrix: Vec<Vec<f64>>,
+}
+
+impl GaitCovariance {
+    /// The file-unit covariance of `u`.
+    pub fn new(u: &GaitUncertainty) -> Self {
+        let unit = |a: usize| {
+            if a == 0 || a == 3 {
+                1f64.to_degrees()
+            } else {
+                1.0
+            }
+        };
+        let cov = u.covariance();
+        GaitCovariance {
+            names: UNKNOWN_NAMES[..5].iter().map(|s| s.to_string()).collect(),
+            matrix: (0..5)
+                .map(|a| (0..5).map(|b| cov[a][b] * unit(a) * unit(b)).collect())
+                .collect(),
+        }
+    }
+
+    /// The covariance in internal units (radians), the input of
+    /// [`GaitUncertainty::Normal`].
+    pub fn internal(&self) -> Vec<Vec<f64>> {
+        let unit = |a: usize| {
+            if a == 0 || a == 3 {
+                1f64.to_radians()
+            } else {
+                1.0
+            }
+        };
+        (0..5)
+            .map(|a| {
+                (0..5)
+                    .map(|b| self.matrix[a][b] * unit(a) * unit(b))
+                    .collect()
+            })
+            .collect()
+    }
 }
 
 /// A fit: its report and the gaits it found.
@@ -336,6 +394,10 @@ impl FitOutcome {
             } else {
                 out.push_str("\n(the best fit is within the limits: the limits changed nothing)");
             }
+        }
+        if let Some(f) = &r.feasibility {
+            out.push('\n');
+            out.push_str(&f.human());
         }
         out
     }
