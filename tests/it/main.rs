@@ -10,6 +10,7 @@ mod domain;
 mod envelope;
 mod envelope_objective;
 mod feasibility;
+mod findings;
 mod fit;
 mod fit_ci;
 mod hydro;
