@@ -171,7 +171,27 @@ fn a_fitted_gait_hands_off_to_simulate_maxamp_and_sensitivity() {
         "data/regions/cownose.toml",
         "--json",
     ];
-    assert_eq!(run_with(&sim, &by_file).0, run_with(&sim, &flags).0);
+    // The same gait either way; only the file carries the fit's
+    // covariance, which feasible_probability then samples (issue 16).
+    let json = |out: String| -> serde_json::Value {
+        let mut v: serde_json::Value = serde_json::from_str(&out).expect("one JSON object");
+        let f = v
+            .as_object_mut()
+            .expect("an object")
+            .remove("feasibility")
+            .expect("feasibility with --regions");
+        v["feasibility_method"] = f["method"].clone();
+        v
+    };
+    let (mut a, mut b) = (
+        json(run_with(&sim, &by_file).0),
+        json(run_with(&sim, &flags).0),
+    );
+    assert_eq!(a["feasibility_method"], "sobol-rqmc");
+    assert_eq!(b["feasibility_method"], "exact");
+    a["feasibility_method"] = serde_json::Value::Null;
+    b["feasibility_method"] = serde_json::Value::Null;
+    assert_eq!(a, b);
 
     let local = [
         "sensitivity",
