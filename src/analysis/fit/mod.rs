@@ -38,6 +38,7 @@
 //! are then conditional on them. The intervals ignore the strain limits.
 
 mod model;
+mod quality;
 mod report;
 mod runs;
 mod screen;
@@ -135,8 +136,13 @@ impl Loss {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FitStatus {
-    /// A stationary point (within the limits, when given).
+    /// A stationary point (within the limits, when given) that explains
+    /// the data.
     Converged,
+    /// The solver converged, but the fit does not explain the data: its
+    /// residual is far above the data's own noise level, or the period sits
+    /// on a bound (a warning says which).
+    PoorFit,
     /// The iteration limit came first.
     MaxIterations,
     /// The run ended without converging for another reason; with limits,
@@ -153,6 +159,7 @@ impl FitStatus {
     pub fn name(self) -> &'static str {
         match self {
             FitStatus::Converged => "converged",
+            FitStatus::PoorFit => "poor_fit",
             FitStatus::MaxIterations => "max_iterations",
             FitStatus::Stalled => "stalled",
             FitStatus::NumericalError => "numerical_error",
@@ -363,7 +370,7 @@ pub fn fit_track_with(
     let unc_x = setup.wrap(unc.x);
     let mut warnings: Vec<String> = track.warnings.clone();
     let mut unc_warnings = Vec::new();
-    let unc_sol = solution(
+    let mut unc_sol = solution(
         &ctx,
         &mut model,
         spec,
@@ -372,6 +379,18 @@ pub fn fit_track_with(
         unc.iterations,
         &mut unc_warnings,
     )?;
+    // Whether the model explains the data is a question for the fit that
+    // ignores the limits: the limits may keep the other one far from it.
+    let period_bounds = spec
+        .free
+        .contains(&5)
+        .then(|| [spec.lower[5], spec.upper[5]]);
+    if unc_sol.status == FitStatus::Converged {
+        if let Some(why) = quality::unexplained(track, &unc_sol, period_bounds) {
+            unc_warnings.push(why);
+            unc_sol.status = FitStatus::PoorFit;
+        }
+    }
     let (chosen_x, status, iterations) = match constraint {
         Some(c) if unc_sol.feasible == Some(false) => {
             let mut strain = StrainModel::new(skel, c.limits, settings.strain_samples)?;

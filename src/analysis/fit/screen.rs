@@ -2,8 +2,9 @@
 //!
 //! Period: the peak of the periodogram P(f) = sum over stations of
 //! |sum_i (z_i - mean) exp(-2 pi i f t_i)|^2 (irregular sampling and masked
-//! samples need no resampling), scanned in cycles per track duration,
-//! coarse then fine.
+//! samples need no resampling), in cycles per track duration: found over
+//! the whole band up to the Nyquist limit on the FFT of the binned samples,
+//! then refined on the exact sum.
 //!
 //! Starts: the phase wraps and the fit has local minima in (Nc, Ns, phase),
 //! so a grid over Nc and Ns is screened. For each grid point the model is
@@ -19,6 +20,7 @@ use super::NX;
 use crate::error::Result;
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
 use crate::model::track::Track;
+use crate::solvers::fft::fft_in_place;
 use std::f64::consts::TAU;
 
 /// Model samples per cycle in the screen.
@@ -58,6 +60,12 @@ fn periodogram(track: &Track, centred: &[f64], f0: f64, df: f64, count: usize) -
 
 /// The period (s) at the periodogram's peak and the cycles the track spans
 /// at that period; `None` when the track is too short to tell.
+///
+/// The whole band from 0.75 cycles per track to the frame rate's Nyquist
+/// limit is searched, so any number of cycles the frames resolve is found:
+/// first on the FFT of the samples binned to the median frame interval
+/// (bins at most 0.5 cycles per track apart), then by the exact periodogram
+/// of the samples around the best bin, to 1e-4 cycles per track.
 pub(crate) fn estimate_period(track: &Track) -> Option<(f64, f64)> {
     let duration = track.duration();
     if duration <= 0.0 || track.times.len() < 4 {
@@ -73,20 +81,51 @@ pub(crate) fn estimate_period(track: &Track) -> Option<(f64, f64)> {
         .iter()
         .map(|s| s.z_mm - sum[s.station] / usable[s.station] as f64)
         .collect();
-    let c_max = (track.times.len() as f64 / 4.0).clamp(2.0, 40.0);
-    let (c0, dc) = (0.75, 0.1);
-    let count = ((c_max - c0) / dc) as usize + 1;
-    let coarse = periodogram(track, &centred, c0 / duration, dc / duration, count);
-    let k = (0..count).max_by(|&a, &b| coarse[a].total_cmp(&coarse[b]))?;
-    let (fine0, fdc, fcount) = (c0 + (k as f64 - 1.0) * dc, 0.002, 101);
-    let fine = periodogram(track, &centred, fine0 / duration, fdc / duration, fcount);
-    let j = (0..fcount).max_by(|&a, &b| fine[a].total_cmp(&fine[b]))?;
-    let c = fine0 + j as f64 * fdc;
+    let (mut c, width) = coarse_peak(track, &centred, duration)?;
+    for steps in [width / 100.0, width / 10_000.0] {
+        let (c0, count) = (c - 100.0 * steps, 201);
+        let power = periodogram(track, &centred, c0 / duration, steps / duration, count);
+        let j = (0..count).max_by(|&a, &b| power[a].total_cmp(&power[b]))?;
+        c = c0 + j as f64 * steps;
+    }
     if c <= 0.0 {
         return None;
     }
     let period = duration / c;
     Some((period, track.span() / period))
+}
+
+/// The cycles per track duration of the strongest FFT bin at or above 0.75
+/// cycles, and the bins' spacing in the same unit. The samples are binned
+/// to the median frame interval (at most 4 bins per frame), zero-padded to
+/// a power of two at least twice the bins, and the stations' powers added.
+fn coarse_peak(track: &Track, centred: &[f64], duration: f64) -> Option<(f64, f64)> {
+    let frames = track.times.len();
+    let median = track.span() - duration;
+    let dt = median.max(duration / (4 * frames) as f64);
+    let bins = (duration / dt).round() as usize + 1;
+    let n = (2 * bins).next_power_of_two();
+    let t0 = track.times[0];
+    let mut power = vec![0.0; n / 2];
+    let (mut re, mut im) = (vec![0.0; n], vec![0.0; n]);
+    for station in 0..track.stations.len() {
+        re.fill(0.0);
+        im.fill(0.0);
+        for (s, &e) in track.samples.iter().zip(centred) {
+            if s.station == station {
+                let k = ((track.times[s.frame] - t0) / dt).round() as usize;
+                re[k.min(n - 1)] += e;
+            }
+        }
+        fft_in_place(&mut re, &mut im);
+        for (p, (a, b)) in power.iter_mut().zip(re.iter().zip(&im)) {
+            *p += a * a + b * b;
+        }
+    }
+    let width = duration / (n as f64 * dt);
+    let k_min = (0.75 / width).ceil() as usize;
+    let k = (k_min.max(1)..n / 2).max_by(|&a, &b| power[a].total_cmp(&power[b]))?;
+    Some((k as f64 * width, width))
 }
 
 /// Centres of `n` equal cells over [lo, hi].

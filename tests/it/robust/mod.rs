@@ -3,6 +3,7 @@
 //! bounded before anything is allocated (`limits`); messages a person can
 //! act on (`messages`).
 
+mod fit_period;
 mod inputs;
 mod limits;
 mod messages;
