@@ -67,6 +67,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    restore_sigpipe();
     let parsed = Cli::parse();
     for w in cli::deprecated::warnings(&std::env::args_os().collect::<Vec<_>>()) {
         eprintln!("{w}");
@@ -91,5 +92,17 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::from(1)
         }
+    }
+}
+
+/// Rust ignores SIGPIPE, so writing to a closed stdout (`raygait hydro ...
+/// | head -1`) makes `println!` panic. With the default action restored the
+/// process ends quietly when its reader goes away, as Unix tools do.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called once at the start of main, before any thread exists;
+    // SIG_DFL is a valid action for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }

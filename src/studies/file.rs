@@ -50,7 +50,9 @@ impl ProblemFile {
         Ok(full)
     }
 
-    /// Reads a skeleton named in the problem (`item` names the key in errors).
+    /// Reads a skeleton named in the problem (`item` names the key in
+    /// errors); its warnings come back as report lines, `warning: ...`, which
+    /// the command line prints on stderr.
     pub fn skeleton(
         &self,
         item: &str,
@@ -69,12 +71,12 @@ impl ProblemFile {
                 },
             ));
         }
-        read_skeleton(
-            &full,
-            SkeletonOptions {
-                max_rest_z,
-                ..SkeletonOptions::default()
-            },
-        )
+        let opts = SkeletonOptions {
+            max_rest_z,
+            ..SkeletonOptions::default()
+        };
+        let (skel, warnings) = read_skeleton(&full, opts)?;
+        let lines = warnings.iter().map(|w| format!("warning: {w}")).collect();
+        Ok((skel, lines))
     }
 }

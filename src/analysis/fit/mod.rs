@@ -401,10 +401,10 @@ pub fn fit_track_with(
         .free
         .contains(&5)
         .then(|| [spec.lower[5], spec.upper[5]]);
-    if unc_sol.status == FitStatus::Converged {
-        if let Some(why) = quality::unexplained(track, &unc_sol, period_bounds) {
+    if unc_sol.solution.status == FitStatus::Converged {
+        if let Some(why) = quality::unexplained(track, &unc_sol.solution, period_bounds) {
             unc_warnings.push(why);
-            unc_sol.status = FitStatus::PoorFit;
+            unc_sol.solution.status = FitStatus::PoorFit;
         }
     }
     let (chosen_x, status, iterations) = match constraint {

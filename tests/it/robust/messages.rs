@@ -165,3 +165,81 @@ fn an_output_folder_that_is_a_file_is_named_once_without_os_error_17() {
         "a file"
     );
 }
+
+#[test]
+fn a_closed_stdout_ends_the_command_quietly_without_a_panic() {
+    use std::process::{Command, Stdio};
+    for args in [
+        &[
+            "hydro",
+            "--skeleton",
+            "data/skeletons/cownose.csv",
+            "--theta-max",
+            "1.45",
+            "--nc",
+            "0.2",
+            "--ns",
+            "0.2",
+            "--delta",
+            "0.5",
+            "--speed",
+            "0.5",
+            "--frequency",
+            "1",
+        ][..],
+        &[
+            "maxamp",
+            "--skeleton",
+            "data/skeletons/cownose.csv",
+            "--regions",
+            "data/regions/cownose.toml",
+            "--nc",
+            "0.2",
+            "--ns",
+            "0.2",
+            "--delta",
+            "0.5",
+        ][..],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_raygait"))
+            .args(args)
+            .current_dir(shipped("."))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn");
+        // The reader goes away before the command has printed anything.
+        drop(child.stdout.take());
+        let out = child.wait_with_output().expect("wait");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{}: {err}", args[0]);
+        assert!(
+            !matches!(out.status.code(), Some(101) | Some(134)),
+            "{}: {:?}",
+            args[0],
+            out.status
+        );
+    }
+}
+
+#[test]
+fn a_problem_run_prints_its_warnings_on_stderr_not_stdout() {
+    let dir = temp_dir("run-warnings");
+    let problem = dir.join("p.toml");
+    std::fs::write(
+        &problem,
+        format!(
+            "kind = \"simulate\"\nskeleton = \"{}\"\nmax_rest_z = 50\nsteps = 4\noutput_dir = \"out\"\n\n\
+             [gait]\ntheta_max_deg = 1\nnc = 0\nns = 0\ndelta_deg = 0\n",
+            shipped("tests/data/bad/not_flat.csv").display()
+        ),
+    )
+    .expect("problem");
+    let (code, out, err) = raygait(&["run", &problem.display().to_string()], None);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        err.contains("warning: ") && err.contains("flattened"),
+        "{err}"
+    );
+    assert!(!out.contains("flattened"), "a message on stdout: {out}");
+}
