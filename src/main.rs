@@ -38,6 +38,11 @@ enum Command {
         /// Print the report as JSON (`kind = "findings"` only).
         #[arg(long)]
         json: bool,
+        /// Colour scale of a swap study's strain maps, over the file's
+        /// `scale` key: one shared by all maps of a kind, or one per map
+        /// (`kind = "swap"` only).
+        #[arg(long, value_enum)]
+        scale: Option<raygait::studies::swap::MapScale>,
     },
     /// Skeleton tools: generate synthetic skeletons, describe a skeleton.
     #[command(subcommand)]
@@ -76,7 +81,11 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Maxamp(a) => cli::maxamp::run(a),
         Command::Envelope(a) => cli::envelope::run(*a),
-        Command::Run { problem, json } => cli::run_problem(&problem, json),
+        Command::Run {
+            problem,
+            json,
+            scale,
+        } => cli::run_problem(&problem, json, scale),
         Command::Skeleton(c) => cli::skeleton::run(c),
         Command::Limits(a) => cli::limits::run(a),
         Command::Rigidity(a) => cli::rigidity::run(a),

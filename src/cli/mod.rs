@@ -23,9 +23,22 @@ pub mod track;
 use std::path::{Component, Path, PathBuf};
 use std::process::ExitCode;
 
-/// `raygait run PROBLEM [--json]`.
-pub fn run_problem(problem: &Path, json: bool) -> anyhow::Result<ExitCode> {
-    let lp = raygait::studies::problem::load_problem(problem)?;
+/// `raygait run PROBLEM [--json] [--scale shared|per-map]`.
+pub fn run_problem(
+    problem: &Path,
+    json: bool,
+    scale: Option<raygait::studies::swap::MapScale>,
+) -> anyhow::Result<ExitCode> {
+    let mut lp = raygait::studies::problem::load_problem(problem)?;
+    if let Some(scale) = scale {
+        match &mut lp.problem {
+            raygait::studies::problem::Problem::Swap(p) => p.scale = scale,
+            _ => anyhow::bail!(
+                "{}: --scale applies to swap studies only (kind = \"swap\")",
+                normalized(problem).display()
+            ),
+        }
+    }
     if json {
         println!("{}", raygait::studies::problem::run_problem_json(&lp)?);
         return Ok(ExitCode::SUCCESS);

@@ -62,7 +62,7 @@ pub struct SwapProblem {
 }
 
 /// How the strain maps of one swap study are scaled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum MapScale {
     /// One scale for all maps of a kind (strain, share), so equal colours

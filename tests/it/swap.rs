@@ -134,3 +134,53 @@ fn the_shipped_swap_problem_runs_both_skeletons_under_both_table1_inputs() {
     assert_eq!(p.level, 0.0);
     assert_eq!(p.paper.len(), 4, "the paper's statement for every pair");
 }
+
+/// The map files a swap run into `name` wrote, by file name, with `args`
+/// after the problem.
+fn swap_maps(name: &str, args: &[&str]) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let dir = temp_dir(name);
+    let problem = dir.join("swap.toml");
+    std::fs::write(&problem, problem_text(20, "")).expect("write problem");
+    let mut argv = vec!["run", problem.to_str().unwrap()];
+    argv.extend_from_slice(args);
+    let (code, _, err) = raygait(&argv, None);
+    assert_eq!(code, 0, "{err}");
+    std::fs::read_dir(dir.join("out"))
+        .expect("out")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.file_name().unwrap().to_str().unwrap().starts_with("map_"))
+        .map(|p| {
+            let bytes = std::fs::read(&p).expect("map");
+            (p.file_name().unwrap().to_str().unwrap().to_string(), bytes)
+        })
+        .collect()
+}
+
+#[test]
+fn run_scale_flag_overrides_the_files_shared_scale() {
+    let default = swap_maps("swap-scale-default", &[]);
+    let shared = swap_maps("swap-scale-shared", &["--scale", "shared"]);
+    let per_map = swap_maps("swap-scale-per-map", &["--scale", "per-map"]);
+    assert!(default.len() >= 4, "{:?}", default.keys());
+    assert_eq!(default, shared, "the file's default is the shared scale");
+    assert_eq!(
+        default.keys().collect::<Vec<_>>(),
+        per_map.keys().collect::<Vec<_>>()
+    );
+    let differ = default.iter().filter(|(k, v)| per_map[*k] != **v).count();
+    assert!(differ > 0, "per-map scales change at least one map");
+    let (code, _, err) = raygait(
+        &[
+            "run",
+            shipped("problems/cownose.toml").to_str().unwrap(),
+            "--scale",
+            "per-map",
+        ],
+        None,
+    );
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("--scale applies to swap studies only"),
+        "{err}"
+    );
+}
