@@ -213,7 +213,10 @@ fn pareto(a: ParetoArgs) -> anyhow::Result<ExitCode> {
         steps: a.steps,
         ..MaxAmpSettings::default()
     };
-    let front = pareto_front(&model, &spec.space()?, flow, &settings, a.points)?;
+    let space = spec.space()?;
+    let front = super::progress::with_bar("solves", |p| {
+        pareto_front(&model, &space, flow, &settings, a.points, p)
+    })?;
     let curled = front
         .points
         .iter()

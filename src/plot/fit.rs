@@ -6,7 +6,7 @@
 //! fit dashed.
 
 use crate::analysis::fit::FitCurves;
-use crate::plot::kit::{de, legend, Figure, FONT, NORMAL};
+use crate::plot::kit::{de, headed, legend, Figure, FONT, NORMAL};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -26,14 +26,17 @@ impl Figure for FitFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let c = self.curves;
         root.fill(&WHITE).map_err(de)?;
-        let (head, body) = root.split_vertically(44);
-        head.draw(&Text::new(
-            self.title.clone(),
-            (16, 12),
-            (FONT, 20).into_font().color(&BLACK),
-        ))
-        .map_err(de)?;
         let n = c.stations.len();
+        let caption = format!(
+            "margin z / chord over one gait cycle at {n} chord station{}: tracked points, the returned fit as a line{}",
+            if n == 1 { "" } else { "s" },
+            if c.unconstrained.is_some() {
+                ", the fit without limits dashed"
+            } else {
+                ""
+            }
+        );
+        let body = headed(root, &self.title, &caption)?;
         let cols = n.clamp(1, 3);
         let rows = n.div_ceil(cols);
         let mut lo = f64::INFINITY;

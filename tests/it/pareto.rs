@@ -43,7 +43,15 @@ fn pareto_front_is_monotone_feasible_and_not_dominated_by_a_scan() {
     let limits = Limits::uniform(&skel, 0.05);
     let model = Model::new(&skel, &limits, Target::Tip).unwrap();
     let s = MaxAmpSettings::default();
-    let front = pareto_front(&model, &space(), flow(), &s, 7).unwrap();
+    let calls = std::sync::Mutex::new(Vec::new());
+    let record = |done: usize, total: usize| calls.lock().unwrap().push((done, total));
+    let front = pareto_front(&model, &space(), flow(), &s, 7, &record).unwrap();
+    let calls = calls.into_inner().unwrap();
+    assert_eq!(
+        calls,
+        (0..=7).map(|d| (d, 7)).collect::<Vec<_>>(),
+        "one tick a solve"
+    );
     let pts = &front.points;
     assert!(pts.len() >= 4, "{} points: {pts:?}", pts.len());
     for w in pts.windows(2) {

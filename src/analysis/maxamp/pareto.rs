@@ -23,6 +23,7 @@ use super::{
 use crate::analysis::hydro::FlowConditions;
 use crate::error::{Error, Result};
 use crate::model::gait::GaitDeg;
+use crate::solvers::progress::{Counter, OnProgress};
 use serde::Serialize;
 
 /// Most points of one front.
@@ -123,6 +124,7 @@ pub fn pareto_front(
     flow: FlowConditions,
     s: &MaxAmpSettings,
     points: usize,
+    progress: OnProgress<'_>,
 ) -> Result<ParetoFront> {
     if !(2..=MAX_PARETO_POINTS).contains(&points) {
         return Err(Error::setting(
@@ -131,8 +133,11 @@ pub fn pareto_front(
         ));
     }
     let goal = |o: Objective| Goal::new(model, o, Some(flow), s.steps);
+    let solves = Counter::new(points, progress);
     let top = maximize_goal(&mut goal(Objective::Thrust)?, space, s)?;
+    solves.tick();
     let best = maximize_goal(&mut goal(Objective::Efficiency)?, space, s)?;
+    solves.tick();
     let mut evaluations = top.evaluations + best.evaluations;
     let ends = [point(&top, model, None), point(&best, model, None)];
     let [Some(t_end), Some(e_end)] = ends else {
@@ -147,10 +152,12 @@ pub fn pareto_front(
     for i in 1..points - 1 {
         let floor = lo + (hi - lo) * i as f64 / (points - 1) as f64;
         if !(floor > 0.0 && floor > lo) {
+            solves.tick();
             continue;
         }
         let mut g = goal(Objective::Efficiency)?.with_thrust_floor(floor)?;
         let r = maximize_goal(&mut g, space, s)?;
+        solves.tick();
         evaluations += r.evaluations;
         match point(&r, model, Some(floor)) {
             Some(p) if p.thrust_n >= floor => all.push(p),
