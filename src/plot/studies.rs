@@ -480,3 +480,98 @@ impl Figure for MorrisFigure<'_> {
         Ok(())
     }
 }
+
+/// One bar of a [`FractionsFigure`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FractionBar {
+    /// Label beside the bar.
+    pub label: String,
+    /// Fraction in [0, 1].
+    pub fraction: f64,
+    /// Its standard error (drawn as a whisker of +-1 SE).
+    pub se: f64,
+    /// Drawn in the held-out colour.
+    pub held_out: bool,
+}
+
+/// Fractions as horizontal bars, one row per label, with +-1 SE whiskers,
+/// in two colours (calibration blue, held out orange); the heading's second
+/// line says what is drawn.
+pub struct FractionsFigure {
+    /// Title.
+    pub title: String,
+    /// What is drawn.
+    pub subtitle: String,
+    /// The bars, top to bottom.
+    pub bars: Vec<FractionBar>,
+}
+
+impl Figure for FractionsFigure {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
+        root.fill(&WHITE).map_err(de)?;
+        let (top, body) = root.split_vertically(HEADING_H);
+        heading(&top, &self.title, &self.subtitle)?;
+        let k = self.bars.len() as f64;
+        let labels: Vec<String> = self.bars.iter().map(|b| b.label.clone()).collect();
+        let mut chart = ChartBuilder::on(&body)
+            .margin(14)
+            .x_label_area_size(44)
+            .y_label_area_size(230)
+            .build_cartesian_2d(0.0..1.0, -0.6..k - 0.4)
+            .map_err(de)?;
+        // Row i sits at y = k - 1 - i, so the first bar is on top.
+        let row = |i: usize| k - 1.0 - i as f64;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .light_line_style(RGBColor(235, 235, 235))
+            .y_labels(self.bars.len() * 4 + 1)
+            .y_label_formatter(&|v| {
+                let i = (k - 1.0 - v).round();
+                if (k - 1.0 - v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
+                    labels[i as usize].clone()
+                } else {
+                    String::new()
+                }
+            })
+            .x_desc("fraction of samples in which it holds")
+            .label_style((FONT, NORMAL.tick))
+            .axis_desc_style((FONT, NORMAL.axis))
+            .draw()
+            .map_err(de)?;
+        let (cal, val) = (RGBColor(66, 133, 244), RGBColor(234, 120, 40));
+        // No legend box: bars at 1.0 reach every corner; the heading names the colours.
+        for (held_out, color) in [(false, cal), (true, val)] {
+            let bars = self
+                .bars
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| b.held_out == held_out);
+            chart
+                .draw_series(bars.clone().map(|(i, b)| {
+                    Rectangle::new(
+                        [(0.0, row(i) - 0.32), (b.fraction, row(i) + 0.32)],
+                        color.filled(),
+                    )
+                }))
+                .map_err(de)?;
+            // Whiskers drawn by hand: plotters' ErrorBar needs a feature
+            // this project does not enable.
+            chart
+                .draw_series(bars.flat_map(|(i, b)| {
+                    let (a, c) = ((b.fraction - b.se).max(0.0), (b.fraction + b.se).min(1.0));
+                    let y = row(i);
+                    [
+                        PathElement::new(vec![(a, y), (c, y)], BLACK.stroke_width(2)),
+                        PathElement::new(vec![(a, y - 0.12), (a, y + 0.12)], BLACK.stroke_width(2)),
+                        PathElement::new(vec![(c, y - 0.12), (c, y + 0.12)], BLACK.stroke_width(2)),
+                    ]
+                }))
+                .map_err(de)?;
+        }
+        Ok(())
+    }
+}

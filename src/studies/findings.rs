@@ -201,6 +201,25 @@ impl Condition {
                 Op::AtMost => measured <= self.value,
             }
     }
+
+    /// How far `measured` lies inside the condition, in units of |value|
+    /// (of 1 when the value is 0): non-negative exactly when it
+    /// [`holds`](Condition::holds), negative by the normalized violation
+    /// when not; negative infinity for a non-finite measurement.
+    pub fn margin(&self, measured: f64) -> f64 {
+        if !measured.is_finite() {
+            return f64::NEG_INFINITY;
+        }
+        let scale = if self.value == 0.0 {
+            1.0
+        } else {
+            self.value.abs()
+        };
+        match self.op {
+            Op::AtLeast => (measured - self.value) / scale,
+            Op::AtMost => (self.value - measured) / scale,
+        }
+    }
 }
 
 /// One finding in the problem file.
@@ -253,7 +272,17 @@ fn bad(file: &ProblemFile, what: String) -> Error {
     Error::input(&file.path, None, InputError::Other(what))
 }
 
-fn load_specimens<'a>(file: &ProblemFile, p: &'a FindingsProblem) -> Result<Vec<Loaded<'a>>> {
+fn load_specimens<'a>(
+    file: &ProblemFile,
+    p: &'a FindingsProblem,
+    replaced: &BTreeMap<String, Skeleton>,
+) -> Result<Vec<Loaded<'a>>> {
+    if let Some(name) = replaced
+        .keys()
+        .find(|n| !p.specimens.iter().any(|s| &s.name == *n))
+    {
+        return Err(bad(file, format!("no [[specimen]] is named `{name}`")));
+    }
     let mut out: Vec<Loaded> = Vec::new();
     for spec in &p.specimens {
         if out.iter().any(|l| l.spec.name == spec.name) {
@@ -262,7 +291,10 @@ fn load_specimens<'a>(file: &ProblemFile, p: &'a FindingsProblem) -> Result<Vec<
                 format!("two [[specimen]] entries are named `{}`", spec.name),
             ));
         }
-        let (skel, _) = file.skeleton("skeleton", &spec.skeleton, None)?;
+        let skel = match replaced.get(&spec.name) {
+            Some(s) => s.clone(),
+            None => file.skeleton("skeleton", &spec.skeleton, None)?.0,
+        };
         let set = RegionSet::read(&file.existing("regions", &spec.regions)?)?;
         let limits = Limits::new(&skel, &set, p.level)?;
         let gait = Gait::from(spec.gait);
@@ -280,7 +312,19 @@ fn load_specimens<'a>(file: &ProblemFile, p: &'a FindingsProblem) -> Result<Vec<
 
 /// Evaluates every finding of `p` (read from `file`); writes nothing.
 pub fn evaluate_findings(file: &ProblemFile, p: &FindingsProblem) -> Result<FindingsReport> {
-    let specimens = load_specimens(file, p)?;
+    evaluate_findings_on(file, p, &BTreeMap::new())
+}
+
+/// [`evaluate_findings`] with the skeletons of the specimens named in
+/// `replaced` taken from it instead of their files (their regions, inputs
+/// and tracks as the file gives them); refused when `replaced` names a
+/// specimen the file does not have.
+pub fn evaluate_findings_on(
+    file: &ProblemFile,
+    p: &FindingsProblem,
+    replaced: &BTreeMap<String, Skeleton>,
+) -> Result<FindingsReport> {
+    let specimens = load_specimens(file, p, replaced)?;
     let get = |name: &str| {
         specimens
             .iter()

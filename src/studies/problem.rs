@@ -50,6 +50,8 @@ pub enum Problem {
     Fit(Box<FitProblem>),
     /// The paper's findings, each under its criterion (`studies::findings`).
     Findings(crate::studies::findings::FindingsProblem),
+    /// Generator parameters sampled against the findings (`studies::calibrate`).
+    Calibrate(crate::studies::calibrate::CalibrateProblem),
 }
 
 /// `kind = "fit"`: gait inputs fitted to a track, within strain limits when
@@ -251,6 +253,7 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Morris(p) => run_morris(lp, p, progress),
         Problem::Fit(p) => run_fit(lp, p),
         Problem::Findings(p) => crate::studies::findings::run_findings(&lp.file, p).map(|(_, l)| l),
+        Problem::Calibrate(p) => crate::studies::calibrate::run_calibrate(&lp.file, p),
     }
 }
 

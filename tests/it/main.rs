@@ -1,5 +1,6 @@
 //! raygait's integration tests: one binary, shared helpers in `common`.
 
+mod calibrate;
 mod common;
 mod core_cli;
 mod core_input;

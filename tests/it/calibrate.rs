@@ -1,0 +1,266 @@
+//! The calibrate kind: its fractions against an independent recomputation
+//! (each sampled skeleton written by `skeleton synth` and judged by the
+//! findings kind), its choice against a brute-force argmax, and its refusals.
+
+use crate::common::{raygait, shipped, temp_dir};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+const CALIBRATE: [&str; 9] = [
+    "cownose_own_inputs",
+    "cownose_atlantic_inputs",
+    "atlantic_cownose_inputs",
+    "atlantic_own_inputs",
+    "up_down_cownose",
+    "up_down_atlantic",
+    "fit_cownose",
+    "fit_atlantic",
+    "rigid_segments",
+];
+
+/// The shipped findings file, its paths made absolute, in `dir`; its
+/// Atlantic skeleton is `atlantic` when given.
+fn findings_file(dir: &Path, name: &str, atlantic: Option<&Path>) -> std::path::PathBuf {
+    let mut text =
+        std::fs::read_to_string(shipped("problems/paper/findings.toml")).expect("findings");
+    if let Some(a) = atlantic {
+        text = text.replace(
+            "../../data/skeletons/atlantic.csv",
+            &a.display().to_string(),
+        );
+    }
+    let text = text
+        .replace("../../data/", &format!("{}/", shipped("data").display()))
+        .replace(
+            "../../out/findings",
+            &dir.join(format!("out-{name}")).display().to_string(),
+        );
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).expect("findings file");
+    path
+}
+
+fn quoted(ids: &[&str]) -> String {
+    ids.iter()
+        .map(|i| format!("\"{i}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A calibrate problem over the Atlantic segment length and IRJP angle.
+fn calibrate_file(dir: &Path, samples: usize, calibrate: &[&str], validate: &[&str], extra: &str) {
+    findings_file(dir, "findings", None);
+    let text = format!(
+        r#"kind = "calibrate"
+findings = "findings.toml"
+samples = {samples}
+seed = 7
+output_dir = "out"
+calibrate = [{}]
+validate = [{}]
+
+[box.atlantic]
+preset = "atlantic"
+segment_length = [8.0, 14.0]
+irjp_alpha_deg = [-20.0, 20.0]
+{extra}
+"#,
+        quoted(calibrate),
+        quoted(validate)
+    );
+    std::fs::write(dir.join("calibrate.toml"), text).expect("calibrate file");
+}
+
+fn run_in(dir: &Path) -> (i32, String, String) {
+    let p = dir.join("calibrate.toml");
+    raygait(&["run", p.to_str().expect("path")], None)
+}
+
+/// The findings on one skeleton, by the findings kind: id to (holds, the
+/// smallest normalized margin over its conditions).
+fn direct(dir: &Path, i: usize, seg: &str, alpha: &str) -> BTreeMap<String, (bool, f64)> {
+    let skel = dir.join(format!("atlantic_{i}.csv"));
+    let synth = [
+        "skeleton",
+        "synth",
+        "--preset",
+        "atlantic",
+        "--segment-length",
+        seg,
+        "--irjp-alpha",
+        alpha,
+        "--out-file",
+        skel.to_str().expect("path"),
+    ];
+    let (code, _, stderr) = raygait(&synth, None);
+    assert_eq!(code, 0, "{stderr}");
+    let f = findings_file(dir, &format!("direct_{i}"), Some(&skel));
+    let (code, stdout, stderr) = raygait(&["run", f.to_str().expect("path"), "--json"], None);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("json");
+    let mut out = BTreeMap::new();
+    for x in v["findings"].as_array().expect("findings") {
+        let mut worst = f64::INFINITY;
+        for c in x["criterion"].as_array().expect("criterion") {
+            let m = x["measured"][c["quantity"].as_str().expect("q")]
+                .as_f64()
+                .expect("measured");
+            let value = c["value"].as_f64().expect("value");
+            let scale = if value == 0.0 { 1.0 } else { value.abs() };
+            let d = if c["op"] == "at_least" {
+                m - value
+            } else {
+                value - m
+            };
+            worst = worst.min(d / scale);
+        }
+        out.insert(
+            x["id"].as_str().expect("id").to_string(),
+            (x["holds"] == true, worst),
+        );
+    }
+    out
+}
+
+#[test]
+fn calibrate_fractions_and_choice_match_a_direct_run_on_each_sampled_skeleton() {
+    let dir = temp_dir("calibrate-direct");
+    let validate = [
+        "transplant_amplitude",
+        "transplant_instant",
+        "transplant_part2",
+    ];
+    calibrate_file(&dir, 4, &CALIBRATE, &validate, "");
+    let (code, stdout, stderr) = run_in(&dir);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("4 samples (seed 7), 0 refused"), "{stdout}");
+    let csv = std::fs::read_to_string(dir.join("out/samples.csv")).expect("csv");
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("out/calibrate.json")).expect("json"),
+    )
+    .expect("json");
+    assert!(dir.join("out/robustness.svg").is_file() && dir.join("out/robustness.png").is_file());
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert_eq!(
+        header[..3],
+        [
+            "sample",
+            "atlantic.segment_length",
+            "atlantic.irjp_alpha_deg"
+        ]
+    );
+    let runs: Vec<BTreeMap<String, (bool, f64)>> = lines
+        .enumerate()
+        .map(|(i, l)| {
+            let cells: Vec<&str> = l.split(',').collect();
+            let seg: f64 = cells[1].parse().expect("segment length");
+            let alpha: f64 = cells[2].parse().expect("alpha");
+            assert!((8.0..=14.0).contains(&seg) && (-20.0..=20.0).contains(&alpha));
+            direct(&dir, i, cells[1], cells[2])
+        })
+        .collect();
+    assert_eq!(runs.len(), 4);
+    let rob = report["robustness"].as_array().expect("robustness");
+    assert_eq!(rob.len(), 12);
+    for r in rob {
+        let id = r["id"].as_str().expect("id");
+        let held = runs.iter().filter(|run| run[id].0).count();
+        let f = held as f64 / 4.0;
+        assert_eq!(r["held"].as_u64(), Some(held as u64), "{id}");
+        assert_eq!(r["evaluated"].as_u64(), Some(4), "{id}");
+        assert!(
+            (r["fraction"].as_f64().expect("f") - f).abs() < 1e-12,
+            "{id}"
+        );
+        let se = (f * (1.0 - f) / 4.0).sqrt();
+        assert!((r["se"].as_f64().expect("se") - se).abs() < 1e-12, "{id}");
+    }
+    // Brute force: most calibration findings held, then the largest worst
+    // margin over their conditions, then the lowest index.
+    let score = |run: &BTreeMap<String, (bool, f64)>| {
+        let held = CALIBRATE.iter().filter(|id| run[**id].0).count();
+        let worst = CALIBRATE
+            .iter()
+            .map(|id| run[*id].1)
+            .fold(f64::INFINITY, f64::min);
+        (held, worst)
+    };
+    let mut best = 0;
+    for (i, run) in runs.iter().enumerate() {
+        let (s, b) = (score(run), score(&runs[best]));
+        if s.0 > b.0 || (s.0 == b.0 && s.1 > b.1) {
+            best = i;
+        }
+    }
+    let chosen = &report["chosen"];
+    assert_eq!(chosen["index"].as_u64(), Some(best as u64), "{stdout}");
+    assert_eq!(
+        chosen["calibrate_held"].as_u64(),
+        Some(score(&runs[best]).0 as u64)
+    );
+    for id in validate {
+        assert_eq!(
+            chosen["validate"][id].as_bool(),
+            Some(runs[best][id].0),
+            "{id}"
+        );
+    }
+    let margin = report["samples"][best]["worst_margin"].as_f64().expect("m");
+    assert!((margin - score(&runs[best]).1).abs() < 1e-9);
+}
+
+#[test]
+fn calibrate_refuses_a_finding_in_neither_list_or_in_both() {
+    let dir = temp_dir("calibrate-split");
+    let validate = ["transplant_amplitude", "transplant_instant"];
+    calibrate_file(&dir, 2, &CALIBRATE, &validate, "");
+    let (code, _, stderr) = run_in(&dir);
+    assert_eq!(code, 1, "{stderr}");
+    for part in ["calibrate.toml", "in neither: [transplant_part2]"] {
+        assert!(stderr.contains(part), "{part} not in: {stderr}");
+    }
+    let validate = [
+        "transplant_amplitude",
+        "transplant_instant",
+        "transplant_part2",
+        "rigid_segments",
+    ];
+    calibrate_file(&dir, 2, &CALIBRATE, &validate, "");
+    let (code, _, stderr) = run_in(&dir);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("in both: [rigid_segments]"), "{stderr}");
+    let mut more = CALIBRATE.to_vec();
+    more.push("no_such_finding");
+    calibrate_file(&dir, 2, &more, &validate[..3], "");
+    let (code, _, stderr) = run_in(&dir);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.contains("`no_such_finding` is not a finding"),
+        "{stderr}"
+    );
+    assert!(!dir.join("out").exists(), "a refused run wrote its folder");
+}
+
+#[test]
+fn calibrate_refuses_bad_keys_bounds_and_sample_counts_naming_the_file() {
+    let dir = temp_dir("calibrate-keys");
+    let validate = [
+        "transplant_amplitude",
+        "transplant_instant",
+        "transplant_part2",
+    ];
+    for (extra, samples, expect) in [
+        ("segment_lenght = [6.0, 9.0]", 2, "segment_lenght"),
+        ("tip_v = [0.4, 0.6]", 2, "tip_v"),
+        ("root_x = [50.0, 30.0]", 2, "root_x = [50, 30]"),
+        ("", 0, "`samples` = 0"),
+        ("", 5000, "`samples` = 5000"),
+    ] {
+        calibrate_file(&dir, samples, &CALIBRATE, &validate, extra);
+        let (code, _, stderr) = run_in(&dir);
+        assert_eq!(code, 1, "{extra}: {stderr}");
+        assert!(stderr.contains(expect), "{expect} not in: {stderr}");
+        assert!(stderr.contains("calibrate.toml"), "no file named: {stderr}");
+    }
+}
