@@ -14,8 +14,9 @@
 //! The findings are split into a `calibrate` and a `validate` list; every
 //! finding of the file must be in exactly one. The chosen sample makes the
 //! most calibration findings hold; ties go to the largest worst margin
-//! ([`Condition::margin`] over every calibration condition, so the smallest
-//! worst normalized violation), then to the lowest index. The held-out
+//! ([`margin`](crate::studies::findings::Condition::margin) over every
+//! calibration condition, so the smallest worst normalized violation),
+//! then to the lowest index. The held-out
 //! findings are reported at that sample, never used to choose it. For each
 //! finding the fraction f of evaluated samples in which it holds is
 //! reported with its binomial standard error sqrt(f (1 - f) / n).
@@ -28,8 +29,9 @@ use crate::plot::studies::{FractionBar, FractionsFigure};
 use crate::solvers::rng::SplitMix64;
 use crate::studies::experiments::json;
 use crate::studies::file::ProblemFile;
-use crate::studies::findings::{evaluate_findings_on, FindingsProblem, FindingsReport};
-use crate::studies::problem::{load_problem, Problem};
+use crate::studies::findings::{
+    evaluate_findings_on, read_findings, FindingsProblem, FindingsReport,
+};
 use crate::synth::skeleton::{generate, Planform, SynthParams};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -435,25 +437,17 @@ pub fn evaluate_calibration(file: &ProblemFile, p: &CalibrateProblem) -> Result<
             ),
         ));
     }
-    let lp = load_problem(&file.existing("findings", &p.findings)?)?;
-    let Problem::Findings(f) = &lp.problem else {
-        return Err(bad(
-            file,
-            format!(
-                "`findings` = {}: not a `kind = \"findings\"` problem",
-                p.findings.display()
-            ),
-        ));
-    };
+    let (ff, f) = read_findings(&file.existing("findings", &p.findings)?)?;
+    let f = &f;
     let dims = dims(file, p, f)?;
     check_split(file, p, f)?;
     // On the files as given first: an error there is the findings file's.
-    let on_files = evaluate_findings_on(&lp.file, f, &BTreeMap::new())?;
+    let on_files = evaluate_findings_on(&ff, f, &BTreeMap::new())?;
     let mut rng = SplitMix64(p.seed);
     let mut samples = Vec::with_capacity(p.samples);
     for index in 0..p.samples {
         let x: Vec<f64> = dims.iter().map(|d| rng.range(d.lo, d.hi)).collect();
-        let got = evaluate_point(&lp.file, f, &synth_params(p, &dims, &x));
+        let got = evaluate_point(&ff, f, &synth_params(p, &dims, &x));
         samples.push(judge_sample(index, p, &dims, &x, got));
     }
     if samples.iter().all(|s| s.refused.is_some()) {

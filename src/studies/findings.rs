@@ -21,7 +21,7 @@
 use crate::analysis::fit::{fit_track, FitSettings};
 use crate::analysis::report::{margin_range, SimulateSummary};
 use crate::analysis::rigidity::{check_files, RigidityOptions};
-use crate::error::{Error, InputError, Result};
+use crate::error::{toml_error, Error, InputError, Result};
 use crate::geometry::transplant::{transplant, TransplantSettings};
 use crate::io::track::read_track;
 use crate::io::OutputSet;
@@ -36,7 +36,7 @@ use crate::studies::transplant::{run_case, CaseResult, Figure11};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `kind = "findings"`: the published findings, each under its criterion.
 #[derive(Debug, Clone, Deserialize)]
@@ -308,6 +308,26 @@ fn load_specimens<'a>(
         });
     }
     Ok(out)
+}
+
+/// A problem file that must be of `kind = "findings"`.
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+enum FindingsOnly {
+    Findings(FindingsProblem),
+}
+
+/// Reads a `kind = "findings"` problem file (any other kind is refused,
+/// with the file and line).
+pub fn read_findings(path: &Path) -> Result<(ProblemFile, FindingsProblem)> {
+    let bytes = crate::io::read(path)?;
+    let text =
+        std::str::from_utf8(&bytes).map_err(|_| Error::input(path, None, InputError::NotText))?;
+    let FindingsOnly::Findings(p) = toml::from_str(text).map_err(|e| toml_error(text, path, &e))?;
+    let file = ProblemFile {
+        path: path.to_path_buf(),
+    };
+    Ok((file, p))
 }
 
 /// Evaluates every finding of `p` (read from `file`); writes nothing.

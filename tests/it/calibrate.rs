@@ -264,3 +264,22 @@ fn calibrate_refuses_bad_keys_bounds_and_sample_counts_naming_the_file() {
         assert!(stderr.contains("calibrate.toml"), "no file named: {stderr}");
     }
 }
+
+#[test]
+fn calibrate_refuses_a_findings_file_of_another_kind() {
+    let dir = temp_dir("calibrate-kind");
+    let validate = [
+        "transplant_amplitude",
+        "transplant_instant",
+        "transplant_part2",
+    ];
+    calibrate_file(&dir, 2, &CALIBRATE, &validate, "");
+    let swap = std::fs::read_to_string(shipped("problems/paper/swap.toml")).expect("swap");
+    std::fs::write(dir.join("findings.toml"), swap).expect("findings");
+    let (code, _, stderr) = run_in(&dir);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.contains("findings.toml") && stderr.contains("swap"),
+        "{stderr}"
+    );
+}
