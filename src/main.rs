@@ -38,6 +38,11 @@ enum Command {
         /// Print the report as JSON (`kind = "findings"` only).
         #[arg(long)]
         json: bool,
+        /// Colour scale of a swap study's strain maps, over the file's
+        /// `scale` key: one shared by all maps of a kind, or one per map
+        /// (`kind = "swap"` only).
+        #[arg(long, value_enum)]
+        scale: Option<raygait::studies::swap::MapScale>,
     },
     /// Skeleton tools: generate synthetic skeletons, describe a skeleton.
     #[command(subcommand)]
@@ -67,6 +72,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    restore_sigpipe();
     let parsed = Cli::parse();
     for w in cli::deprecated::warnings(&std::env::args_os().collect::<Vec<_>>()) {
         eprintln!("{w}");
@@ -75,7 +81,11 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Maxamp(a) => cli::maxamp::run(a),
         Command::Envelope(a) => cli::envelope::run(*a),
-        Command::Run { problem, json } => cli::run_problem(&problem, json),
+        Command::Run {
+            problem,
+            json,
+            scale,
+        } => cli::run_problem(&problem, json, scale),
         Command::Skeleton(c) => cli::skeleton::run(c),
         Command::Limits(a) => cli::limits::run(a),
         Command::Rigidity(a) => cli::rigidity::run(a),
@@ -91,5 +101,17 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             ExitCode::from(1)
         }
+    }
+}
+
+/// Rust ignores SIGPIPE, so writing to a closed stdout (`raygait hydro ...
+/// | head -1`) makes `println!` panic. With the default action restored the
+/// process ends quietly when its reader goes away, as Unix tools do.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called once at the start of main, before any thread exists;
+    // SIG_DFL is a valid action for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }

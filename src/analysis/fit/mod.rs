@@ -39,6 +39,7 @@
 
 mod ci;
 mod model;
+mod quality;
 mod report;
 mod runs;
 mod screen;
@@ -48,10 +49,16 @@ mod stats;
 
 pub use ci::CiMethod;
 pub use model::{gait_of, margin_skeleton, TrackModel};
-pub use report::{Ci95, Correlation, FitCurves, FitOutcome, FitReport, FitSolution, TrackSummary};
+pub use report::{
+    Ci95, Correlation, FitCurves, FitOutcome, FitReport, FitSolution, GaitCovariance, TrackSummary,
+};
 pub use sqp::{FitProgress, FitState, FitStep, BACKOFF};
 
+use crate::analysis::feasibility::{
+    feasible_probability, Feasibility, FeasibilitySettings, GaitUncertainty,
+};
 use crate::error::{Error, Result};
+use crate::model::kinematics::{EvalOptions, Workspace};
 use crate::model::regions::Limits;
 use crate::model::skeleton::Skeleton;
 use crate::model::track::Track;
@@ -137,8 +144,13 @@ impl Loss {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FitStatus {
-    /// A stationary point (within the limits, when given).
+    /// A stationary point (within the limits, when given) that explains
+    /// the data.
     Converged,
+    /// The solver converged, but the fit does not explain the data: its
+    /// residual is far above the data's own noise level, or the period sits
+    /// on a bound (a warning says which).
+    PoorFit,
     /// The iteration limit came first.
     MaxIterations,
     /// The run ended without converging for another reason; with limits,
@@ -155,6 +167,7 @@ impl FitStatus {
     pub fn name(self) -> &'static str {
         match self {
             FitStatus::Converged => "converged",
+            FitStatus::PoorFit => "poor_fit",
             FitStatus::MaxIterations => "max_iterations",
             FitStatus::Stalled => "stalled",
             FitStatus::NumericalError => "numerical_error",
@@ -378,7 +391,7 @@ pub fn fit_track_with(
     let unc_x = setup.wrap(unc.x);
     let mut warnings: Vec<String> = track.warnings.clone();
     let mut unc_warnings = Vec::new();
-    let unc_sol = solution(
+    let mut unc_sol = solution(
         &ctx,
         &mut model,
         spec,
@@ -388,6 +401,18 @@ pub fn fit_track_with(
         true,
         &mut unc_warnings,
     )?;
+    // Whether the model explains the data is a question for the fit that
+    // ignores the limits: the limits may keep the other one far from it.
+    let period_bounds = spec
+        .free
+        .contains(&5)
+        .then(|| [spec.lower[5], spec.upper[5]]);
+    if unc_sol.solution.status == FitStatus::Converged {
+        if let Some(why) = quality::unexplained(track, &unc_sol.solution, period_bounds) {
+            unc_warnings.push(why);
+            unc_sol.solution.status = FitStatus::PoorFit;
+        }
+    }
     let (chosen_x, status, iterations) = match constraint {
         Some(c) if unc_sol.solution.feasible == Some(false) => {
             let mut strain = StrainModel::new(skel, c.limits, settings.strain_samples)?;
@@ -442,6 +467,11 @@ pub fn fit_track_with(
         track: TrackSummary::new(track, chosen_x[5]),
         starts: free.starts,
         minima: free.minima,
+        gait_covariance: GaitCovariance::new(&uncertainty),
+        feasibility: match constraint {
+            Some(c) => Some(feasibility(skel, c, settings, &uncertainty)?),
+            None => None,
+        },
     };
     Ok(FitOutcome {
         gait: gait_of(&chosen_x),
@@ -450,6 +480,22 @@ pub fn fit_track_with(
         uncertainty,
         report,
     })
+}
+
+/// The probability that the gait of `uncertainty` holds under the regions
+/// of `c`, its strain sampled as the limits' check samples it.
+fn feasibility(
+    skel: &Skeleton,
+    c: Constraint<'_>,
+    settings: &FitSettings,
+    uncertainty: &GaitUncertainty,
+) -> Result<Feasibility> {
+    let ws = Workspace::uniform(skel, settings.strain_samples, EvalOptions::default())?;
+    let fs = FeasibilitySettings {
+        seed: settings.seed,
+        ..FeasibilitySettings::default()
+    };
+    feasible_probability(skel, &ws, c.limits.regions(), uncertainty, &fs)
 }
 
 /// The stages of a fit that ignore the strain limits.
