@@ -45,6 +45,7 @@ pub fn run_problem(
     }
     let unit = match lp.problem {
         raygait::studies::problem::Problem::Envelope(_) => "cells",
+        raygait::studies::problem::Problem::Calibrate(_) => "samples",
         _ => "evaluations",
     };
     let lines = progress::with_bar(unit, |p| {

@@ -26,6 +26,7 @@ use crate::io::OutputSet;
 use crate::model::skeleton::Skeleton;
 use crate::plot::kit::save;
 use crate::plot::studies::{FractionBar, FractionsFigure};
+use crate::solvers::progress::{Counter, OnProgress};
 use crate::solvers::rng::SplitMix64;
 use crate::studies::experiments::json;
 use crate::studies::file::ProblemFile;
@@ -33,6 +34,7 @@ use crate::studies::findings::{
     evaluate_findings_on, read_findings, FindingsProblem, FindingsReport,
 };
 use crate::synth::skeleton::{generate, Planform, SynthParams};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -426,8 +428,13 @@ fn command(name: &str, b: &SpecimenBox, sp: &SynthParams) -> String {
     cmd
 }
 
-/// Samples the box and evaluates every finding at each sample; writes nothing.
-pub fn evaluate_calibration(file: &ProblemFile, p: &CalibrateProblem) -> Result<CalibrateReport> {
+/// Samples the box and evaluates every finding at each sample, in
+/// parallel, reporting finished samples to `progress`; writes nothing.
+pub fn evaluate_calibration(
+    file: &ProblemFile,
+    p: &CalibrateProblem,
+    progress: OnProgress<'_>,
+) -> Result<CalibrateReport> {
     if !(1..=MAX_CALIBRATE_SAMPLES).contains(&p.samples) {
         return Err(bad(
             file,
@@ -444,12 +451,19 @@ pub fn evaluate_calibration(file: &ProblemFile, p: &CalibrateProblem) -> Result<
     // On the files as given first: an error there is the findings file's.
     let on_files = evaluate_findings_on(&ff, f, &BTreeMap::new())?;
     let mut rng = SplitMix64(p.seed);
-    let mut samples = Vec::with_capacity(p.samples);
-    for index in 0..p.samples {
-        let x: Vec<f64> = dims.iter().map(|d| rng.range(d.lo, d.hi)).collect();
-        let got = evaluate_point(&ff, f, &synth_params(p, &dims, &x));
-        samples.push(judge_sample(index, p, &dims, &x, got));
-    }
+    let points: Vec<Vec<f64>> = (0..p.samples)
+        .map(|_| dims.iter().map(|d| rng.range(d.lo, d.hi)).collect())
+        .collect();
+    let done = Counter::new(points.len(), progress);
+    let samples: Vec<Sample> = points
+        .into_par_iter()
+        .enumerate()
+        .map(|(index, x)| {
+            let got = evaluate_point(&ff, f, &synth_params(p, &dims, &x));
+            done.tick();
+            judge_sample(index, p, &dims, &x, got)
+        })
+        .collect();
     if samples.iter().all(|s| s.refused.is_some()) {
         return Err(bad(
             file,
@@ -617,9 +631,13 @@ impl CalibrateReport {
 /// Runs the calibration: writes `calibrate.json`, `samples.csv`,
 /// `calibrate.md` and the `robustness` figure (`.svg`, `.png`) to the
 /// output folder; returns the lines to show.
-pub fn run_calibrate(file: &ProblemFile, p: &CalibrateProblem) -> Result<Vec<String>> {
+pub fn run_calibrate(
+    file: &ProblemFile,
+    p: &CalibrateProblem,
+    progress: OnProgress<'_>,
+) -> Result<Vec<String>> {
     let dir = file.output_dir(&p.output_dir);
-    let report = evaluate_calibration(file, p)?;
+    let report = evaluate_calibration(file, p, progress)?;
     let out = OutputSet::open(&dir)?;
     out.write("calibrate.json", json(&report)?.as_bytes())?;
     out.write("samples.csv", report.csv().as_bytes())?;

@@ -240,7 +240,8 @@ pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
 }
 
 /// [`run_problem`], reporting to `progress` the model evaluations of a
-/// Sobol or Morris study and the cells of an envelope.
+/// Sobol or Morris study, the samples of a calibration and the cells of an
+/// envelope.
 pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<Vec<String>> {
     match &lp.problem {
         Problem::Simulate(p) => run_simulate(lp, p),
@@ -253,7 +254,7 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Morris(p) => run_morris(lp, p, progress),
         Problem::Fit(p) => run_fit(lp, p),
         Problem::Findings(p) => crate::studies::findings::run_findings(&lp.file, p).map(|(_, l)| l),
-        Problem::Calibrate(p) => crate::studies::calibrate::run_calibrate(&lp.file, p),
+        Problem::Calibrate(p) => crate::studies::calibrate::run_calibrate(&lp.file, p, progress),
     }
 }
 
