@@ -111,7 +111,6 @@ pub fn largest_theta(
     let step = s.scan_step_deg.to_radians();
     let tol = s.theta_tol_deg.to_radians();
     let evals = std::cell::Cell::new(0);
-    let mut numerical = false;
     let mut probe = |t: f64| -> Result<Option<Probe>> {
         let mut xt = *x;
         xt[0] = t;
@@ -169,25 +168,10 @@ pub fn largest_theta(
             evaluations: evals.get(),
         });
     }
-    let mut feasible = vec![first];
-    let mut last = first;
-    let mut over = None;
-    while last.t < hi {
-        let t = (last.t + step).min(hi);
-        let Some(p) = probe(t)? else {
-            numerical = true;
-            break;
-        };
-        if p.q > 0.0 {
-            over = Some(p);
-            break;
-        }
-        feasible.push(p);
-        last = p;
-    }
-    if numerical {
+    let Some((mut feasible, over)) = scan_up(&mut probe, first, step, hi)? else {
         return Ok(numerical_error(&evals));
-    }
+    };
+    let last = feasible[feasible.len() - 1];
     let (end, limit) = match over {
         None => (last, ThetaLimit::UpperBound),
         Some(b) => match brent_boundary(&mut probe, last, b, tol)? {
@@ -200,23 +184,9 @@ pub fn largest_theta(
     };
     feasible.retain(|p| p.t <= end.t);
     feasible.sort_by(|a, b| a.t.total_cmp(&b.t));
-    // The amplitude usually grows up to the boundary; where the margin curls
-    // over it peaks inside the interval, and the peak is refined around the
-    // best evaluated point.
-    let ib = (0..feasible.len())
-        .max_by(|&i, &j| feasible[i].amp.total_cmp(&feasible[j].amp))
-        .unwrap_or(0);
-    let mut best = (feasible[ib].t, feasible[ib].amp);
-    if ib + 1 < feasible.len() {
-        let a = feasible[ib.saturating_sub(1)].t;
-        let b = feasible[ib + 1].t;
-        let score = |p: &Probe| if p.q <= 0.0 { p.amp } else { f64::NEG_INFINITY };
-        match golden_max(&mut probe, score, a, b, tol)? {
-            Some(p) if p.q <= 0.0 && p.amp > best.1 => best = (p.t, p.amp),
-            Some(_) => {}
-            None => return Ok(numerical_error(&evals)),
-        }
-    }
+    let Some(best) = best_amplitude(&mut probe, &feasible, tol)? else {
+        return Ok(numerical_error(&evals));
+    };
     Ok(ThetaSolution {
         status: Status::Solved,
         theta_max: end.t,
@@ -227,4 +197,55 @@ pub fn largest_theta(
         worst: end.worst,
         evaluations: evals.get(),
     })
+}
+
+/// The scan from `first` upward in steps of `step` to `hi`: the feasible
+/// points in order and the first point over a limit, if any; `None` when a
+/// probe is not finite.
+fn scan_up(
+    probe: &mut impl FnMut(f64) -> Result<Option<Probe>>,
+    first: Probe,
+    step: f64,
+    hi: f64,
+) -> Result<Option<(Vec<Probe>, Option<Probe>)>> {
+    let mut feasible = vec![first];
+    let mut last = first;
+    while last.t < hi {
+        let t = (last.t + step).min(hi);
+        let Some(p) = probe(t)? else {
+            return Ok(None);
+        };
+        if p.q > 0.0 {
+            return Ok(Some((feasible, Some(p))));
+        }
+        feasible.push(p);
+        last = p;
+    }
+    Ok(Some((feasible, None)))
+}
+
+/// The largest amplitude (theta_max, mm) over `feasible` (sorted by t).
+/// The amplitude usually grows up to the boundary; where the margin curls
+/// over it peaks inside the interval, and the peak is refined around the
+/// best evaluated point. `None` when a probe is not finite.
+fn best_amplitude(
+    probe: &mut impl FnMut(f64) -> Result<Option<Probe>>,
+    feasible: &[Probe],
+    tol: f64,
+) -> Result<Option<(f64, f64)>> {
+    let ib = (0..feasible.len())
+        .max_by(|&i, &j| feasible[i].amp.total_cmp(&feasible[j].amp))
+        .unwrap_or(0);
+    let mut best = (feasible[ib].t, feasible[ib].amp);
+    if ib + 1 < feasible.len() {
+        let a = feasible[ib.saturating_sub(1)].t;
+        let b = feasible[ib + 1].t;
+        let score = |p: &Probe| if p.q <= 0.0 { p.amp } else { f64::NEG_INFINITY };
+        match golden_max(probe, score, a, b, tol)? {
+            Some(p) if p.q <= 0.0 && p.amp > best.1 => best = (p.t, p.amp),
+            Some(_) => {}
+            None => return Ok(None),
+        }
+    }
+    Ok(Some(best))
 }
