@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::model::gait::Gait;
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
 use crate::model::skeleton::Skeleton;
-use crate::plot::kit::{de, heading, save, Figure, FONT, HEADING_H, NORMAL};
+use crate::plot::kit::{de, headed, save, Figure, FONT, HEADING_H, NORMAL};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -113,9 +113,8 @@ impl Figure for DeformedFin {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(de)?;
-        let (top, body) = root.split_vertically(HEADING_H);
-        heading(
-            &top,
+        let body = headed(
+            root,
             &self.title,
             "radials (blue), margin (dark blue), flat fin (grey); x span-wise, y chord-wise, z dorsal; one scale on all axes",
         )?;

@@ -9,7 +9,7 @@
 //! what is drawn.
 
 use crate::analysis::maxamp::ParetoFront;
-use crate::plot::kit::{de, heading, legend, xy_chart, Figure, HEADING_H, NORMAL};
+use crate::plot::kit::{de, headed, legend, xy_chart, Figure, NORMAL};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -43,10 +43,9 @@ impl Figure for ParetoFigure<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(de)?;
-        let (top, body) = root.split_vertically(HEADING_H);
         let f = &self.front.flow;
-        heading(
-            &top,
+        let body = headed(
+            root,
             &format!(
                 "Thrust against efficiency: {} at U = {} m/s, f = {} Hz",
                 self.subject, f.speed, f.frequency

@@ -7,7 +7,7 @@
 //! against the CT joint's horizontal distance from the root (mm).
 
 use crate::analysis::rigidity::RadialReport;
-use crate::plot::kit::{de, heading, legend, xy_chart, Figure, HEADING_H, NORMAL};
+use crate::plot::kit::{de, headed, legend, xy_chart, Figure, NORMAL};
 use nalgebra::Point3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -62,9 +62,8 @@ impl Figure for RadialFigure {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(de)?;
-        let (top, body) = root.split_vertically(HEADING_H);
-        heading(
-            &top,
+        let body = headed(
+            root,
             &self.title,
             "the radial from the side (top); distance of each fitted joint from its CT joint (bottom)",
         )?;

@@ -17,7 +17,7 @@ use crate::model::kinematics::Workspace;
 use crate::model::regions::{link_uv, Limits, RegionSet};
 use crate::model::skeleton::Skeleton;
 use crate::plot::kit::{
-    de, draw_lines, fill_quads, flip, heading, link_quads, planform, radial_lines, region_outline,
+    de, draw_lines, fill_quads, flip, headed, link_quads, planform, radial_lines, region_outline,
     ring, save, viridis, ColorBar, Figure, PlanformLayout, FONT, HEADING_H, LARGE,
 };
 use plotters::coord::Shift;
@@ -291,8 +291,7 @@ impl Figure for StrainMap {
     ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(de)?;
         let (width, _) = root.dim_in_pixel();
-        let (top, body) = root.split_vertically(HEADING_H);
-        heading(&top, &self.title, &self.subtitle)?;
+        let body = headed(root, &self.title, &self.subtitle)?;
         let (w, h) = (
             self.x_range.1 - self.x_range.0,
             self.y_range.1 - self.y_range.0,

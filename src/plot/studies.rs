@@ -14,9 +14,9 @@ use crate::analysis::sensitivity::sobol::{MorrisResult, SobolResult};
 use crate::analysis::sensitivity::JointGradient;
 use crate::model::skeleton::Skeleton;
 use crate::plot::kit::{
-    de, draw_lines, fill_quads, flip, headed, heading, legend, link_quads, margin_line, one_scale,
-    planform, radial_lines, tick_label, viridis, xy_chart, Chart, ColorBar, Figure, PlanformLayout,
-    FONT, HEADING_H, NORMAL,
+    de, draw_lines, fill_quads, flip, headed, legend, link_quads, margin_line, one_scale, planform,
+    radial_lines, tick_label, viridis, xy_chart, Chart, ColorBar, Figure, PlanformLayout, FONT,
+    NORMAL,
 };
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -118,9 +118,8 @@ impl Figure for JointMapFigure<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(de)?;
-        let (top, body) = root.split_vertically(HEADING_H);
-        heading(
-            &top,
+        let body = headed(
+            root,
             &self.title,
             "each interior joint slid outward along its radial: red raises the strain, blue lowers it",
         )?;
@@ -192,10 +191,9 @@ impl Figure for StrainMapFigure<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(de)?;
-        let (top_area, body) = root.split_vertically(HEADING_H);
         let top = 100.0 * self.max;
-        heading(
-            &top_area,
+        let body = headed(
+            root,
             "Peak strain over the cycle",
             &format!(
                 "each link filled by its peak strain (%), one scale for all panels (0 to {}%); black: regions",
@@ -527,8 +525,7 @@ impl Figure for FractionsFigure {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(de)?;
-        let (top, body) = root.split_vertically(HEADING_H);
-        heading(&top, &self.title, &self.subtitle)?;
+        let body = headed(root, &self.title, &self.subtitle)?;
         let k = self.bars.len() as f64;
         let labels: Vec<String> = self.bars.iter().map(|b| b.label.clone()).collect();
         let mut chart = ChartBuilder::on(&body)

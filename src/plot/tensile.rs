@@ -4,7 +4,7 @@
 //! Russo et al. (2015), figure 9.
 
 use crate::analysis::tensile::{Failure, Sample, SpeciesReport};
-use crate::plot::kit::{de, headed, heading, viridis, xy_chart, Figure, FONT, HEADING_H, NORMAL};
+use crate::plot::kit::{de, headed, viridis, xy_chart, Figure, FONT, HEADING_H, NORMAL};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -113,9 +113,8 @@ impl Figure for Curves {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), String> {
         root.fill(&WHITE).map_err(de)?;
-        let (top, body) = root.split_vertically(HEADING_H);
-        heading(
-            &top,
+        let body = headed(
+            root,
             &self.title,
             "one panel per region, one shade per sample; ×: failure (load down to 40% of peak)",
         )?;
