@@ -1,0 +1,60 @@
+//! Input text in messages: TOML faults turned into input errors with their
+//! line, and echoed text clipped so it cannot flood the terminal.
+
+use std::path::Path;
+
+use super::{Error, InputError};
+
+/// An input error for a TOML document that failed to deserialize, with the
+/// line of the fault. serde loses the position inside internally tagged
+/// enums, so for an unknown field without a span the line is found by the
+/// field's name.
+pub fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
+    let msg = e.message().trim();
+    // serde words an unknown field as "unknown field `k`, expected ...".
+    let unknown = msg
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split_once('`'));
+    let line = e
+        .span()
+        .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
+        .or_else(|| {
+            let key = unknown?.0;
+            text.lines()
+                .position(|l| {
+                    l.trim_start()
+                        .strip_prefix(key)
+                        .is_some_and(|rest| rest.trim_start().starts_with('='))
+                })
+                .map(|i| i + 1)
+        });
+    let what = unknown.map_or_else(
+        || InputError::Toml(clip(msg)),
+        |(key, rest)| InputError::UnknownKey {
+            key: clip(key),
+            allowed: rest
+                .trim_start_matches(',')
+                .trim()
+                .trim_start_matches("expected one of ")
+                .trim_start_matches("expected ")
+                .to_string(),
+        },
+    );
+    Error::input(file, line, what)
+}
+
+/// Input text echoed in a message, cut at [`CLIP`] characters (with the
+/// full length said) and with control characters escaped, so a huge or
+/// hostile field cannot flood or drive the terminal.
+pub fn clip(s: &str) -> String {
+    let n = s.chars().count();
+    let shown: String = s.chars().take(CLIP).flat_map(char::escape_debug).collect();
+    if n > CLIP {
+        format!("{shown}... ({n} characters)")
+    } else {
+        shown
+    }
+}
+
+/// Characters of input text a message echoes (see [`clip`]).
+pub const CLIP: usize = 80;
