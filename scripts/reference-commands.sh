@@ -51,10 +51,13 @@ echo "\`--dlc-zero-px\`, \`--out-dir\`, \`--out\` for one file, \`--strain-map\`
 echo "\`--deformed\`, \`--plots\`) still work for one release, with a warning."
 echo
 echo "Progress: the long runs (\`envelope\`, \`sensitivity sobol\`, \`sensitivity"
-echo "morris\`, and \`run\` of an envelope, Sobol or Morris problem) draw one progress bar on"
-echo "stderr: done/total, the rate (\"303 cells/s\", \"12.5 evaluations/s\"), time"
-echo "elapsed and left. It is drawn only when stderr is a terminal, so logs and"
-echo "pipes see none of it. The swap study's colour scale (one scale shared by"
+echo "morris\`, \`hydro pareto\`, and \`run\` of an envelope, Sobol, Morris or calibrate"
+echo "problem) draw one progress bar on stderr: done/total, the rate (\"303 cells/s\","
+echo "\"12.5 evaluations/s\"), time elapsed and left. \`fit\`, whose length is not"
+echo "known ahead, draws a spinner instead: its stage (\"least-squares start 2\"),"
+echo "the solver steps taken and their rate, and the time elapsed (\`--progress\`"
+echo "prints every step on its own line instead). Both are drawn only when stderr"
+echo "is a terminal, so logs and pipes see none of it. The swap study's colour scale (one scale shared by"
 echo "all its maps, or one per map) is the problem key \`scale\`"
 echo "([reference-problems.md](reference-problems.md#swap))."
 echo

@@ -1,5 +1,6 @@
 //! `raygait fit`: gait inputs from a tracked fin edge, under strain limits.
 
+use super::progress::Spinner;
 use super::simulate::{load, SkeletonInput};
 use super::track::{load_track, DlcArgs};
 use anyhow::Context;
@@ -149,10 +150,20 @@ pub fn run(a: FitArgs) -> anyhow::Result<ExitCode> {
         None => None,
     };
     let constraint = limits.as_ref().map(|limits| Constraint { limits });
-    let progress = a
-        .progress
-        .then(|| -> FitProgress { std::sync::Arc::new(print_step) });
-    let outcome = fit_track_with(&skel, &track, constraint, &s, progress)?;
+    let spinner = std::sync::Arc::new(if a.progress {
+        Spinner::hidden()
+    } else {
+        Spinner::start("solver steps", "screening start points")
+    });
+    let progress: FitProgress = if a.progress {
+        std::sync::Arc::new(print_step)
+    } else {
+        let spinner = spinner.clone();
+        std::sync::Arc::new(move |step: &FitStep<'_>| spinner.step(step.label))
+    };
+    let outcome = fit_track_with(&skel, &track, constraint, &s, Some(progress));
+    spinner.finish();
+    let outcome = outcome?;
     super::warn_domain(&skel, &outcome.gait);
     let r = &outcome.report;
     if let Some(base) = &a.plot {

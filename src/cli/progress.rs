@@ -72,6 +72,55 @@ fn rate(per_sec: f64, unit: &str) -> String {
     format!("{per_sec:.digits$} {unit}/s")
 }
 
+/// A spinner for work whose length is not known ahead (a fit's solver
+/// steps): it ticks on its own from the start, so a long silent stage
+/// still shows the clock, and counts `unit`s with their rate. Drawn only
+/// when stderr is a terminal.
+pub struct Spinner {
+    bar: ProgressBar,
+}
+
+impl Spinner {
+    /// A spinner counting `unit`s, showing `stage` until the first step.
+    pub fn start(unit: &'static str, stage: &str) -> Spinner {
+        if !std::io::stderr().is_terminal() {
+            return Spinner::hidden();
+        }
+        let template =
+            format!("{{spinner}} {{msg}}  {{pos}} {unit}  {{rate}}  elapsed {{elapsed}}");
+        let style = ProgressStyle::with_template(&template)
+            .unwrap_or_else(|_| ProgressStyle::default_spinner())
+            .with_key("rate", move |s: &ProgressState, w: &mut dyn Write| {
+                let _ = w.write_str(&rate(s.per_sec(), unit));
+            });
+        let bar = ProgressBar::new_spinner();
+        bar.set_style(style);
+        bar.set_message(stage.to_string());
+        bar.enable_steady_tick(std::time::Duration::from_millis(200));
+        Spinner { bar }
+    }
+
+    /// A spinner that draws nothing (when something else reports progress).
+    pub fn hidden() -> Spinner {
+        Spinner {
+            bar: ProgressBar::hidden(),
+        }
+    }
+
+    /// One more `unit` done, in `stage`.
+    pub fn step(&self, stage: &str) {
+        if self.bar.message() != stage {
+            self.bar.set_message(stage.to_string());
+        }
+        self.bar.inc(1);
+    }
+
+    /// Removes the spinner, so the results print on a clean line.
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
 /// Runs `work` with a bar counting `unit`, handing it the bar's progress
 /// callback, and clears the bar when the work ends (however it ends).
 pub fn with_bar<T>(

@@ -894,3 +894,47 @@ fn multi_start_finds_random_gaits_on_both_skeletons() {
         }
     }
 }
+
+/// `fit` shows a spinner of its solver steps on a terminal (a pseudo
+/// terminal made by util-linux `script`), and nothing of it when stderr is
+/// a pipe, so logs and scripts stay clean.
+#[test]
+fn fit_spins_on_a_terminal_and_stays_quiet_in_a_pipe() {
+    let sk = shipped("data/skeletons/cownose.csv");
+    let tr = shipped("data/tracks/cownose.csv");
+    let args = [
+        "fit",
+        "--skeleton",
+        sk.to_str().unwrap(),
+        "--track",
+        tr.to_str().unwrap(),
+    ];
+    let (code, out, err) = raygait(&args, None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("status converged"), "{out}");
+    assert!(!err.contains("solver steps"), "spinner in a pipe: {err}");
+
+    let has_script = std::process::Command::new("script")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_script {
+        eprintln!("util-linux `script` is missing: the terminal half is not run");
+        return;
+    }
+    let dir = temp_dir("fit_spinner");
+    let log = dir.join("typescript");
+    let command = std::iter::once(env!("CARGO_BIN_EXE_raygait"))
+        .chain(args)
+        .collect::<Vec<_>>()
+        .join(" ");
+    let run = std::process::Command::new("script")
+        .args(["-qec", &command])
+        .arg(&log)
+        .output()
+        .expect("script runs");
+    assert!(run.status.success(), "{run:?}");
+    let screen = std::fs::read_to_string(&log).expect("typescript");
+    assert!(screen.contains("solver steps"), "{screen}");
+    assert!(screen.contains("status converged"), "{screen}");
+}
