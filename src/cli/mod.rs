@@ -46,6 +46,7 @@ pub fn run_problem(
     let unit = match lp.problem {
         raygait::studies::problem::Problem::Envelope(_) => "cells",
         raygait::studies::problem::Problem::Calibrate(_) => "samples",
+        raygait::studies::problem::Problem::Coverage(_) => "replicates",
         _ => "evaluations",
     };
     let lines = progress::with_bar(unit, |p| {

@@ -12,6 +12,13 @@
 pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
+    /// The stream keyed by (`seed`, `key`): one per work item (a bootstrap
+    /// replicate, a Monte Carlo replicate), so what an item draws depends
+    /// on its key alone, not on which thread runs it or in what order.
+    pub fn keyed(seed: u64, key: u64) -> SplitMix64 {
+        SplitMix64(seed ^ key.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+    }
+
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);

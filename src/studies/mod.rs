@@ -6,13 +6,15 @@
 //! is the planform perturbation (section 3.3, figures 7 and 11);
 //! [`findings`] checks every published finding under a criterion written
 //! in its problem file; [`calibrate`] samples the synthetic anatomy against
-//! those findings; [`envelope`] and [`tensile`] are the runs that read their inputs and
+//! those findings; [`coverage`] measures how often the fit's intervals
+//! contain the truth; [`envelope`] and [`tensile`] are the runs that read their inputs and
 //! write their files and figures.
 //!
 //! May use: every layer below it (`analysis`, `io`, `plot` and their
 //! dependencies). Only the CLI sits above it.
 
 pub mod calibrate;
+pub mod coverage;
 pub mod envelope;
 pub mod experiments;
 pub mod file;

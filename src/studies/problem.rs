@@ -52,6 +52,8 @@ pub enum Problem {
     Findings(crate::studies::findings::FindingsProblem),
     /// Generator parameters sampled against the findings (`studies::calibrate`).
     Calibrate(crate::studies::calibrate::CalibrateProblem),
+    /// The Monte Carlo coverage of the fit's intervals (`studies::coverage`).
+    Coverage(Box<crate::studies::coverage::CoverageProblem>),
 }
 
 /// `kind = "fit"`: gait inputs fitted to a track, within strain limits when
@@ -240,8 +242,8 @@ pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
 }
 
 /// [`run_problem`], reporting to `progress` the model evaluations of a
-/// Sobol or Morris study, the samples of a calibration and the cells of an
-/// envelope.
+/// Sobol or Morris study, the samples of a calibration, the replicates of
+/// a coverage study and the cells of an envelope.
 pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<Vec<String>> {
     match &lp.problem {
         Problem::Simulate(p) => run_simulate(lp, p),
@@ -255,6 +257,7 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Fit(p) => run_fit(lp, p),
         Problem::Findings(p) => crate::studies::findings::run_findings(&lp.file, p).map(|(_, l)| l),
         Problem::Calibrate(p) => crate::studies::calibrate::run_calibrate(&lp.file, p, progress),
+        Problem::Coverage(p) => crate::studies::coverage::run_coverage(&lp.file, p, progress),
     }
 }
 

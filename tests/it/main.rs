@@ -5,6 +5,7 @@ mod common;
 mod core_cli;
 mod core_input;
 mod core_model;
+mod coverage;
 mod deprecated;
 mod docs;
 mod domain;

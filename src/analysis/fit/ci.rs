@@ -251,7 +251,7 @@ pub(super) fn bootstrap(
         .map_init(
             || model.clone(),
             |m, b| {
-                let mut rng = SplitMix64(seed ^ (b as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+                let mut rng = SplitMix64::keyed(seed, b as u64);
                 for (zi, fi) in m.data.iter_mut().zip(&fitted) {
                     *zi = fi + noise[rng.below(n)];
                 }
