@@ -293,12 +293,12 @@ pub fn feasible_probability(
     let (method, dims, groups, draws) = match gait {
         GaitUncertainty::Normal { mean, cov } => {
             mean.validate()?;
-            let factor = psd_factor(cov)?;
-            let draws = normal_draws(mean, &factor, settings);
-            if factor.is_empty() {
+            let offsets = GaitOffsets::normal(cov, settings)?;
+            let draws = offsets.around(mean);
+            if offsets.dims == 0 {
                 ("exact", 0, 1, draws)
             } else {
-                ("sobol-rqmc", factor.len(), settings.replicates, draws)
+                ("sobol-rqmc", offsets.dims, offsets.groups, draws)
             }
         }
         GaitUncertainty::Samples(s) if s.is_empty() => {
@@ -406,17 +406,25 @@ impl Context<'_> {
         Ok(peak)
     }
 
+    /// P(feasible | g) = prod_r Phi((mean_r - peak_r) / sd_r).
+    fn all_hold(&self, peak: &[f64]) -> f64 {
+        self.set
+            .regions
+            .iter()
+            .zip(peak)
+            .map(|(reg, &p)| hold_probability(p, reg.mean, reg.sd))
+            .product()
+    }
+
     /// The outputs of [`Context::point`] from the region peaks, tissue
     /// draws keyed by `index`.
     fn outputs(&self, peak: &[f64], index: u64) -> Vec<f64> {
         let regions = &self.set.regions;
         let nr = regions.len();
         let mut out = vec![0.0; 1 + 2 * nr];
-        out[0] = 1.0;
+        out[0] = self.all_hold(peak);
         for (r, reg) in regions.iter().enumerate() {
-            let h = hold_probability(peak[r], reg.mean, reg.sd);
-            out[0] *= h;
-            out[1 + r] = h;
+            out[1 + r] = hold_probability(peak[r], reg.mean, reg.sd);
         }
         // Streams keyed by the point, not the thread: results do not
         // depend on how rayon splits the work.
@@ -544,34 +552,142 @@ fn psd_factor(cov: &[Vec<f64>]) -> Result<Vec<[f64; N_PARAMS]>> {
         .collect())
 }
 
-/// The gait points: `replicates` shifted copies of the first `points` Sobol
-/// points mapped to Normal(mean, L L'); the mean alone when L is empty.
-fn normal_draws(mean: &Gait, factor: &[[f64; N_PARAMS]], s: &FeasibilitySettings) -> Vec<Gait> {
-    let dims = factor.len();
-    if dims == 0 {
-        return vec![*mean];
-    }
-    let params = JoeKuoD6::minimal();
-    let net: Vec<Vec<f64>> = Sobol::<f64>::new(dims, &params).take(s.points).collect();
-    let normal = Normal::standard();
-    let mut rng = SplitMix64(s.seed);
-    let mu = mean.to_array();
-    let mut out = Vec::with_capacity(s.replicates * net.len());
-    for _ in 0..s.replicates {
-        let shift: Vec<f64> = (0..dims).map(|_| open_unit(&mut rng)).collect();
-        for u in &net {
-            let mut x = mu;
-            for (d, col) in factor.iter().enumerate() {
-                let v = (u[d] + shift[d])
-                    .fract()
-                    .clamp(1e-300, 1.0 - f64::EPSILON / 2.0);
-                let z = normal.inverse_cdf(v);
-                for (xi, ci) in x.iter_mut().zip(col) {
-                    *xi += ci * z;
+/// The offsets g - mean of the gait points [`feasible_probability`] draws
+/// for a Normal(mean, cov) gait: `replicates` shifted copies of the first
+/// `points` Sobol points mapped to Normal(0, L L'); one zero offset when L
+/// is empty. They do not depend on the mean, so the same draws serve every
+/// mean (common random numbers, [`CommonDraws`]).
+struct GaitOffsets {
+    offsets: Vec<[f64; N_PARAMS]>,
+    /// Replicates (1 when exact).
+    groups: usize,
+    /// The rank of the covariance.
+    dims: usize,
+}
+
+impl GaitOffsets {
+    fn normal(cov: &[Vec<f64>], s: &FeasibilitySettings) -> Result<GaitOffsets> {
+        let factor = psd_factor(cov)?;
+        let dims = factor.len();
+        if dims == 0 {
+            return Ok(GaitOffsets {
+                offsets: vec![[0.0; N_PARAMS]],
+                groups: 1,
+                dims,
+            });
+        }
+        let params = JoeKuoD6::minimal();
+        let net: Vec<Vec<f64>> = Sobol::<f64>::new(dims, &params).take(s.points).collect();
+        let normal = Normal::standard();
+        let mut rng = SplitMix64(s.seed);
+        let mut offsets = Vec::with_capacity(s.replicates * net.len());
+        for _ in 0..s.replicates {
+            let shift: Vec<f64> = (0..dims).map(|_| open_unit(&mut rng)).collect();
+            for u in &net {
+                let mut x = [0.0; N_PARAMS];
+                for (d, col) in factor.iter().enumerate() {
+                    let v = (u[d] + shift[d])
+                        .fract()
+                        .clamp(1e-300, 1.0 - f64::EPSILON / 2.0);
+                    let z = normal.inverse_cdf(v);
+                    for (xi, ci) in x.iter_mut().zip(col) {
+                        *xi += ci * z;
+                    }
                 }
+                offsets.push(x);
             }
-            out.push(Gait::from_array(x));
+        }
+        Ok(GaitOffsets {
+            offsets,
+            groups: s.replicates,
+            dims,
+        })
+    }
+
+    /// The gait points about `mean`.
+    fn around(&self, mean: &Gait) -> Vec<Gait> {
+        let mu = mean.to_array();
+        self.offsets
+            .iter()
+            .map(|o| Gait::from_array(std::array::from_fn(|i| mu[i] + o[i])))
+            .collect()
+    }
+}
+
+/// The Normal-gait estimate of [`feasible_probability`] prepared once for
+/// many means: the covariance's draws are fixed (common random numbers), so
+/// the probability at mean m is the same deterministic function of m at
+/// every call, and equal to what [`feasible_probability`] returns for
+/// `GaitUncertainty::Normal { mean: m, cov }` with the same settings.
+/// Searches over the mean (e.g. `maxamp --confidence`) then see a smooth
+/// function, not Monte Carlo noise.
+pub struct CommonDraws<'a> {
+    skel: &'a Skeleton,
+    set: &'a RegionSet,
+    region_of: Vec<usize>,
+    offsets: GaitOffsets,
+}
+
+impl<'a> CommonDraws<'a> {
+    /// The draws of Normal(., `cov`) under `settings` on `skel` with the
+    /// limits of `set`. Errors as [`feasible_probability`] for the
+    /// covariance, the settings and the region set.
+    pub fn new(
+        skel: &'a Skeleton,
+        set: &'a RegionSet,
+        cov: &[Vec<f64>],
+        settings: &FeasibilitySettings,
+    ) -> Result<CommonDraws<'a>> {
+        settings.validate()?;
+        set.validate()?;
+        Ok(CommonDraws {
+            skel,
+            set,
+            region_of: Assignment::new(skel, set)?.region_of,
+            offsets: GaitOffsets::normal(cov, settings)?,
+        })
+    }
+
+    /// Whether the covariance is zero (the gait exact, one evaluation).
+    pub fn is_exact(&self) -> bool {
+        self.offsets.dims == 0
+    }
+
+    /// Gait points per estimate (1 when exact).
+    pub fn points(&self) -> usize {
+        self.offsets.offsets.len()
+    }
+
+    /// `feasible_probability` and its Monte Carlo standard error (0 when
+    /// exact) for the gait Normal(`mean`, cov), without the per-region
+    /// parts; `ws` as for [`feasible_probability`]. Errors: an invalid
+    /// mean, a drawn gait outside the model, a non-finite estimate.
+    pub fn probability(&self, ws: &Workspace, mean: &Gait) -> Result<(f64, f64)> {
+        mean.validate()?;
+        let ctx = Context {
+            skel: self.skel,
+            set: self.set,
+            region_of: &self.region_of,
+            tissue_draws: 1,
+            seed: 0,
+        };
+        let holds = self
+            .offsets
+            .around(mean)
+            .par_iter()
+            .map_init(
+                || ws.clone(),
+                |w, g| Ok(vec![ctx.all_hold(&ctx.peaks(w, g)?)]),
+            )
+            .collect::<Result<Vec<Vec<f64>>>>()?;
+        let (p, se) = summarise(&holds, self.offsets.groups)[0];
+        if p.is_finite() && se.is_finite() {
+            Ok((p.clamp(0.0, 1.0), se))
+        } else {
+            Err(Error::setting(
+                "feasible_probability",
+                "the estimate is not a finite number (non-finite strains)",
+            ))
         }
     }
-    out
 }

@@ -4,10 +4,12 @@
 use crate::cli::hydro::FlowArgs;
 use crate::cli::simulate::{load, SkeletonInput};
 use clap::Args;
+use raygait::analysis::feasibility::FeasibilitySettings;
 use raygait::analysis::maxamp::{
-    maximize_goal, Goal, MaxAmpReport, MaxAmpSettings, Model, Objective, Status, Target,
+    largest_theta_at_confidence, maximize_goal, ConfidenceKeys, Goal, MaxAmpReport, MaxAmpSettings,
+    Model, Objective, Status, Target,
 };
-use raygait::analysis::space::SpaceSpec;
+use raygait::analysis::space::{GaitSpace, SpaceSpec};
 use raygait::model::gait::{Gait, GaitDeg};
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::{Limits, RegionSet};
@@ -61,6 +63,13 @@ pub struct MaxampArgs {
     /// flap ratio (1 + RATIO)/(1 - RATIO)).
     #[arg(long, allow_hyphen_values = true)]
     delta_ratio: Option<f64>,
+    /// Confidence P (0 < P < 1): the largest amplitude whose probability
+    /// that every link holds is at least P, each region's failure strain
+    /// Normal(mean, SD) and, when --gait is a `fit --json` file with
+    /// `gait_covariance`, the gait uncertain too. theta_max must be the only
+    /// free input (--gait, or --fix the others). Instead of --level.
+    #[arg(long, value_name = "P", conflicts_with_all = ["level", "objective", "free"])]
+    confidence: Option<f64>,
     /// Samples per cycle.
     #[arg(long, default_value_t = 100)]
     steps: usize,
@@ -98,6 +107,18 @@ struct MaxampJson<'a> {
     headroom: Option<Headroom>,
 }
 
+/// What `maxamp --confidence --json` prints: the report's keys, the
+/// confidence keys and with `--gait` the headroom keys.
+#[derive(Serialize)]
+struct ConfidenceJson<'a> {
+    #[serde(flatten)]
+    report: &'a MaxAmpReport,
+    #[serde(flatten)]
+    confidence: ConfidenceKeys<'a>,
+    #[serde(flatten)]
+    headroom: Option<Headroom>,
+}
+
 /// The headroom of gait `g` against the largest feasible amplitude
 /// `largest_mm` at the model's target.
 fn headroom(
@@ -130,6 +151,53 @@ fn gait_space(g: &GaitDeg, bounds: &str) -> anyhow::Result<SpaceSpec> {
     Ok(super::space::space_spec(&fix, bounds, &[], Some(ratio))?)
 }
 
+/// `maxamp --confidence P`: the largest amplitude with probability at
+/// least `p` of holding, and with `--gait` the headroom of that gait.
+fn confidence(
+    a: &MaxampArgs,
+    p: f64,
+    model: &Model,
+    space: &GaitSpace,
+    settings: &MaxAmpSettings,
+    given: Option<GaitDeg>,
+) -> anyhow::Result<ExitCode> {
+    let skel = model.skeleton();
+    let cov = match &a.gait {
+        Some(path) => super::gait::read_gait_covariance(path)?,
+        None => None,
+    };
+    let cov = cov.unwrap_or_else(|| vec![vec![0.0; 5]; 5]);
+    let fs = FeasibilitySettings::default();
+    let sol = largest_theta_at_confidence(model, space, &cov, p, settings, &fs)?;
+    super::warn_domain(skel, &sol.result.gait);
+    let report = sol.result.report(model, space, settings);
+    let headroom = given
+        .map(|g| headroom(skel, model, a.steps, g, report.amplitude_mm))
+        .transpose()?;
+    if a.json {
+        let json = ConfidenceJson {
+            report: &report,
+            confidence: sol.keys(),
+            headroom,
+        };
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        println!("{}", sol.human(model));
+        if let Some(h) = &headroom {
+            println!(
+                "headroom over the given gait ({:.2} mm): {:+.1}% ({:+.2} mm) at probability {p}",
+                h.given_amplitude_mm, h.headroom_percent, h.headroom_mm
+            );
+        }
+    }
+    let solved = sol.result.status == Status::Solved;
+    Ok(if a.strict && !solved {
+        ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
 /// Runs `maxamp`.
 pub fn run(a: MaxampArgs) -> anyhow::Result<ExitCode> {
     let (skel, _) = load(&a.input)?;
@@ -153,6 +221,9 @@ pub fn run(a: MaxampArgs) -> anyhow::Result<ExitCode> {
         steps: a.steps,
         ..MaxAmpSettings::default()
     };
+    if let Some(p) = a.confidence {
+        return confidence(&a, p, &model, &space, &settings, given);
+    }
     let objective = Objective::parse(&a.objective)?;
     if given.is_some() && objective != Objective::Amplitude {
         anyhow::bail!(

@@ -15,14 +15,14 @@ use rayon::prelude::*;
 use std::path::Path;
 
 /// Four straight radials of three segments, 30 mm square.
-fn small() -> Skeleton {
+pub fn small() -> Skeleton {
     let r = |y: f64| [(0.0, y), (10.0, y), (20.0, y), (30.0, y)];
     let (a, b, c, d) = (r(0.0), r(10.0), r(20.0), r(30.0));
     chains(&[&a, &b, &c, &d])
 }
 
 /// Two regions, inner (u < 0.4) and outer, with (mean, sd) each.
-fn two_regions(inner: (f64, f64), outer: (f64, f64)) -> RegionSet {
+pub fn two_regions(inner: (f64, f64), outer: (f64, f64)) -> RegionSet {
     let text = format!(
         "[[region]]\nname = \"inner\"\npolygon = [[0, 0], [0.4, 0], [0.4, 1], [0, 1]]\n\
          mean = {}\nsd = {}\nn = 4\n\

@@ -2,6 +2,7 @@
 
 mod calibrate;
 mod common;
+mod confidence;
 mod core_cli;
 mod core_input;
 mod core_model;

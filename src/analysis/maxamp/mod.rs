@@ -58,6 +58,12 @@
 //! efficiency or thrust per input power, at a given speed and frequency):
 //! [`maximize_goal`] with a [`Goal`] (see `objective`). The strain limits
 //! are the same constraints; only the value and gradient change.
+//!
+//! Confidence. [`largest_theta_at_confidence`] replaces the level-k limits
+//! by a probability: the largest amplitude whose feasible probability
+//! (uncertain tissue, optionally an uncertain gait) is at least P, by the
+//! same one-dimensional search on common random numbers (see `confidence`).
+mod confidence;
 mod objective;
 mod oracle;
 mod pareto;
@@ -66,6 +72,7 @@ mod search;
 mod theta;
 
 pub use crate::analysis::space::{GaitSpace, Param, SpaceSpec};
+pub use confidence::{largest_theta_at_confidence, ConfidenceKeys, ConfidenceSolution};
 pub use objective::{best_on_interval, Goal, HydroSummary, Objective};
 pub use oracle::MaxampOracle;
 pub use pareto::{pareto_front, ParetoFront, ParetoPoint, MAX_PARETO_POINTS};

@@ -390,16 +390,7 @@ fn answer(
     let gait = space.gait(&best.x);
     let (amp, _, _) = model.amplitude(plain);
     let worst = model.worst_link(plain);
-    let mut binding_bounds = Vec::new();
-    for p in &free {
-        let i = p.index();
-        let span = space.hi[i] - space.lo[i];
-        if best.x[i] <= space.lo[i] + 1e-4 * span {
-            binding_bounds.push(format!("{}=lower", p.name()));
-        } else if best.x[i] >= space.hi[i] - 1e-4 * span {
-            binding_bounds.push(format!("{}=upper", p.name()));
-        }
-    }
+    let binding_bounds = bounds_at(space, &free, &best.x);
     let mut near: Vec<(f64, String)> = Vec::new();
     for (l, inv) in model.inv_limit.iter().enumerate() {
         let r = plain.peak_strain(l) * inv;
@@ -414,7 +405,7 @@ fn answer(
     near.sort_by(|a, b| b.0.total_cmp(&a.0));
     let binding_link = match best.limit {
         Some(ThetaLimit::Strain(l)) => Some(l),
-        Some(ThetaLimit::UpperBound) => None,
+        Some(ThetaLimit::UpperBound | ThetaLimit::Confidence) => None,
         None => (best.feasible && worst.1 >= 1.0 - BINDING_TOL).then_some(worst.0),
     };
     MaxAmpResult {
@@ -437,6 +428,22 @@ fn answer(
         evaluations,
         free,
     }
+}
+
+/// The bounds of `space` that `x` sits on (within 1e-4 of the input's
+/// range) among the `free` inputs, e.g. `nc=lower`.
+pub(super) fn bounds_at(space: &GaitSpace, free: &[Param], x: &[f64; 4]) -> Vec<String> {
+    let mut out = Vec::new();
+    for p in free {
+        let i = p.index();
+        let span = space.hi[i] - space.lo[i];
+        if x[i] <= space.lo[i] + 1e-4 * span {
+            out.push(format!("{}=lower", p.name()));
+        } else if x[i] >= space.hi[i] - 1e-4 * span {
+            out.push(format!("{}=upper", p.name()));
+        }
+    }
+    out
 }
 
 /// Compass search on the feasible objective over `dims` (steps a fraction of

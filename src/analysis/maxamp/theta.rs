@@ -15,6 +15,9 @@ pub enum ThetaLimit {
     Strain(usize),
     /// theta_max reached its upper bound with every link within its limit.
     UpperBound,
+    /// The probability that the fin holds fell to the confidence asked
+    /// ([`super::largest_theta_at_confidence`]).
+    Confidence,
 }
 
 /// The answer of [`largest_theta`].
@@ -41,11 +44,15 @@ pub struct ThetaSolution {
 
 /// One evaluated point of the one-dimensional search.
 #[derive(Debug, Clone, Copy)]
-struct Probe {
-    t: f64,
-    q: f64,
-    amp: f64,
-    worst: (usize, f64),
+pub(super) struct Probe {
+    /// theta_max (rad).
+    pub(super) t: f64,
+    /// The boundary function: <= 0 inside the interval.
+    pub(super) q: f64,
+    /// Amplitude (mm) at the target.
+    pub(super) amp: f64,
+    /// The worst link and its strain/limit.
+    pub(super) worst: (usize, f64),
 }
 
 impl bracket::Probe for Probe {
@@ -102,14 +109,7 @@ pub fn largest_theta(
     hi: f64,
     s: &MaxAmpSettings,
 ) -> Result<ThetaSolution> {
-    if !(0.0 <= lo && lo <= hi && hi <= std::f64::consts::FRAC_PI_2) {
-        return Err(Error::setting(
-            "theta_max bounds",
-            "need 0 <= lower <= upper <= 90 degrees",
-        ));
-    }
-    let step = s.scan_step_deg.to_radians();
-    let tol = s.theta_tol_deg.to_radians();
+    check_theta_bounds(lo, hi)?;
     let evals = std::cell::Cell::new(0);
     let mut probe = |t: f64| -> Result<Option<Probe>> {
         let mut xt = *x;
@@ -129,63 +129,86 @@ pub fn largest_theta(
             worst,
         }))
     };
-    let numerical_error = |evals: &std::cell::Cell<usize>| ThetaSolution {
-        status: Status::NumericalError,
-        theta_max: lo,
-        amplitude: f64::NAN,
-        best_theta: lo,
-        best_amplitude: f64::NAN,
-        limit: ThetaLimit::UpperBound,
-        worst: (0, f64::NAN),
-        evaluations: evals.get(),
-    };
     let mut x0 = *x;
     x0[0] = lo;
     let rest = space.gait(&x0);
     // theta_max = delta = 0 is the flat rest pose: no strain, no motion.
     let first = if rest.theta_max == 0.0 && rest.delta == 0.0 {
-        Probe {
+        Some(Probe {
             t: lo,
             q: -1.0,
             amp: 0.0,
             worst: (0, 0.0),
-        }
+        })
     } else {
-        match probe(lo)? {
-            Some(p) => p,
-            None => return Ok(numerical_error(&evals)),
-        }
+        probe(lo)?
+    };
+    let bounds = (lo, hi);
+    let mut sol = interval_end(&mut probe, first, bounds, s, |p| {
+        ThetaLimit::Strain(p.worst.0)
+    })?;
+    sol.evaluations = evals.get();
+    Ok(sol)
+}
+
+/// The one-dimensional search of the module doc on any boundary function:
+/// from `first` (the probe at the lower bound `lo`; `None` when not
+/// finite) scan up to `hi`, refine the first crossing of `q = 0` by Brent, and find the
+/// largest amplitude on the interval. `limit` names what ends the interval
+/// at the boundary point. The solution's `evaluations` is left 0 for the
+/// caller, who counts the probes.
+pub(super) fn interval_end(
+    probe: &mut impl FnMut(f64) -> Result<Option<Probe>>,
+    first: Option<Probe>,
+    (lo, hi): (f64, f64),
+    s: &MaxAmpSettings,
+    limit: impl Fn(&Probe) -> ThetaLimit,
+) -> Result<ThetaSolution> {
+    let step = s.scan_step_deg.to_radians();
+    let tol = s.theta_tol_deg.to_radians();
+    let numerical_error = |t: f64| ThetaSolution {
+        status: Status::NumericalError,
+        theta_max: t,
+        amplitude: f64::NAN,
+        best_theta: t,
+        best_amplitude: f64::NAN,
+        limit: ThetaLimit::UpperBound,
+        worst: (0, f64::NAN),
+        evaluations: 0,
+    };
+    let Some(first) = first else {
+        return Ok(numerical_error(lo));
     };
     if first.q > 0.0 {
         return Ok(ThetaSolution {
             status: Status::Infeasible,
-            theta_max: lo,
+            theta_max: first.t,
             amplitude: first.amp,
-            best_theta: lo,
+            best_theta: first.t,
             best_amplitude: first.amp,
-            limit: ThetaLimit::Strain(first.worst.0),
+            limit: limit(&first),
             worst: first.worst,
-            evaluations: evals.get(),
+            evaluations: 0,
         });
     }
-    let Some((mut feasible, over)) = scan_up(&mut probe, first, step, hi)? else {
-        return Ok(numerical_error(&evals));
+    let Some((mut feasible, over)) = scan_up(probe, first, step, hi)? else {
+        return Ok(numerical_error(lo));
     };
     let last = feasible[feasible.len() - 1];
     let (end, limit) = match over {
         None => (last, ThetaLimit::UpperBound),
-        Some(b) => match brent_boundary(&mut probe, last, b, tol)? {
+        Some(b) => match brent_boundary(probe, last, b, tol)? {
             Some((a, extra)) => {
                 feasible.extend(extra);
-                (a, ThetaLimit::Strain(a.worst.0))
+                (a, limit(&a))
             }
-            None => return Ok(numerical_error(&evals)),
+            None => return Ok(numerical_error(lo)),
         },
     };
     feasible.retain(|p| p.t <= end.t);
     feasible.sort_by(|a, b| a.t.total_cmp(&b.t));
-    let Some(best) = best_amplitude(&mut probe, &feasible, tol)? else {
-        return Ok(numerical_error(&evals));
+    let Some(best) = best_amplitude(probe, &feasible, tol)? else {
+        return Ok(numerical_error(lo));
     };
     Ok(ThetaSolution {
         status: Status::Solved,
@@ -195,8 +218,19 @@ pub fn largest_theta(
         best_amplitude: best.1,
         limit,
         worst: end.worst,
-        evaluations: evals.get(),
+        evaluations: 0,
     })
+}
+
+/// Refuses theta_max bounds (rad) outside 0 <= lo <= hi <= 90 deg.
+pub(super) fn check_theta_bounds(lo: f64, hi: f64) -> Result<()> {
+    if !(0.0 <= lo && lo <= hi && hi <= std::f64::consts::FRAC_PI_2) {
+        return Err(Error::setting(
+            "theta_max bounds",
+            "need 0 <= lower <= upper <= 90 degrees",
+        ));
+    }
+    Ok(())
 }
 
 /// The scan from `first` upward in steps of `step` to `hi`: the feasible
