@@ -493,6 +493,15 @@ pub enum InputError {
     /// An envelope checkpoint is damaged or belongs to another run.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// A shard's file was given where the whole envelope is needed (a
+    /// query): a shard holds every `count`-th cell only.
+    #[error("is shard {index}/{count} of an envelope: it holds only every {count}th cell, so a query would take the other shards' cells for infeasible; join all {count} shard files with `raygait envelope merge` and query the merged envelope.json")]
+    ShardQuery {
+        /// The shard's index (1-based).
+        index: usize,
+        /// Number of shards.
+        count: usize,
+    },
     /// A track's chord station is not a fraction of the chord.
     #[error("column `station`: {value} is not a chord fraction in [0, 1] (0 = leading edge, 1 = trailing edge): give stations as fractions of the chord, not mm")]
     StationOutOfRange {

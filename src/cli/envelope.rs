@@ -118,7 +118,7 @@ struct MergeArgs {
 
 #[derive(Args)]
 struct QueryArgs {
-    /// An `envelope.json`.
+    /// An `envelope.json` (a whole envelope: merge shard files first).
     envelope: PathBuf,
     /// Nc at the point (when Nc is an axis).
     #[arg(long, allow_hyphen_values = true)]
@@ -306,6 +306,7 @@ fn merge(a: MergeArgs) -> anyhow::Result<ExitCode> {
 
 fn query(a: QueryArgs) -> anyhow::Result<ExitCode> {
     let env = Envelope::read(&a.envelope)?;
+    env.check_whole(&a.envelope)?;
     let c = &env.config;
     let given = [
         (Param::Nc, a.nc),

@@ -8,9 +8,10 @@
 
 use super::{Axis, Envelope};
 use crate::analysis::maxamp::Objective;
-use crate::error::{Error, Result};
+use crate::error::{Error, InputError, Result};
 use serde::Serialize;
 use std::fmt::Write as _;
+use std::path::Path;
 
 /// Bilinear interpolation of a grid at fractional indices; `None` when a
 /// corner has no value.
@@ -110,6 +111,25 @@ impl ForwardAnswer {
 }
 
 impl Envelope {
+    /// Refuses a shard's file (`file` labels the error): a shard holds
+    /// every N-th cell, so neither the four cells around a point nor a
+    /// column of the grid are in it, and its missing cells would read as
+    /// infeasible. Queries ([`Envelope::forward`], [`Envelope::inverse`])
+    /// answer only for a whole envelope.
+    pub fn check_whole(&self, file: &Path) -> Result<()> {
+        match self.shard {
+            Some(s) => Err(Error::input(
+                file,
+                None,
+                InputError::ShardQuery {
+                    index: s.index,
+                    count: s.count,
+                },
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// Fractional grid index of value `v` on `axis`, refusing values off
     /// the grid.
     fn frac(axis: &Axis, v: f64) -> Result<f64> {
@@ -130,6 +150,7 @@ impl Envelope {
     /// The largest theta_max and amplitude at (x, y) by bilinear
     /// interpolation between the four surrounding cells (no simulation),
     /// and, for a demanded gait, whether it is feasible and by what margin.
+    /// Refuses a shard ([`Envelope::check_whole`]).
     ///
     /// ```
     /// use raygait::analysis::envelope::{EnvelopeSetup, Study};
@@ -167,6 +188,7 @@ impl Envelope {
     /// # Ok::<(), raygait::Error>(())
     /// ```
     pub fn forward(&self, x: f64, y: f64, demand: Option<Demand>) -> Result<ForwardAnswer> {
+        self.check_whole(Path::new("the envelope"))?;
         let demand = demand.map(Demand::check).transpose()?;
         let c = &self.config;
         let (fi, fj) = (Envelope::frac(&c.x, x)?, Envelope::frac(&c.y, y)?);
@@ -253,7 +275,8 @@ impl Envelope {
     /// The region of the grid where the largest amplitude (or theta_max,
     /// or the best value of the objective) reaches `demand`: per x column,
     /// the stretches of y, with ends interpolated linearly between cells.
-    /// Refuses a demand that is not finite ([`Demand::check`]).
+    /// Refuses a demand that is not finite ([`Demand::check`]) and a
+    /// shard ([`Envelope::check_whole`]).
     ///
     /// ```
     /// use raygait::analysis::envelope::{Demand, EnvelopeSetup, Envelope, Study};
@@ -290,6 +313,7 @@ impl Envelope {
     /// # Ok::<(), raygait::Error>(())
     /// ```
     pub fn inverse(&self, demand: Demand) -> Result<InverseAnswer> {
+        self.check_whole(Path::new("the envelope"))?;
         let demand = demand.check()?;
         let c = &self.config;
         let (grid, name, req) = match demand {

@@ -1,8 +1,9 @@
 //! Robustness: malformed problem files, and outputs that survive a kill;
 //! outputs that never destroy what they replace (`outputs`); counts
 //! bounded before anything is allocated (`limits`); messages a person can
-//! act on (`messages`).
+//! act on (`messages`); envelope cells checked for meaning (`cells`).
 
+mod cells;
 mod fit_period;
 mod inputs;
 mod limits;
