@@ -203,6 +203,20 @@ pub enum InputError {
         /// The limit (mm).
         max: f64,
     },
+    /// No joint lies outward of the body midline (x > 0): a left fin, or
+    /// x measured from the tip.
+    /// Reported at the line of the joint with the largest x.
+    #[error("every joint lies at x <= 0 (the largest x, on this line, is {x_max} mm): x is measured outward from the body midline, so a right fin has positive x; mirror a left fin (x -> -x)")]
+    NoSpan {
+        /// The largest x (mm).
+        x_max: f64,
+    },
+    /// The joints span no chord (all at one y).
+    #[error("every joint lies at y = {y} mm: the fin has no chord; y runs chord-wise, from the leading edge toward the tail")]
+    NoChord {
+        /// The y of every joint (mm).
+        y: f64,
+    },
     /// A radial whose joint 0 is not its joint nearest the body.
     #[error("radial {radial}: joint {joint} (x = {x} mm) is nearer the body than the root joint 0 (x = {root_x} mm): number each radial's joints from the fin root outward (is the radial reversed?)")]
     RootNotInnermost {

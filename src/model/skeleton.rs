@@ -300,7 +300,11 @@ impl Skeleton {
         let mut lengths = Vec::new();
         let mut betas = Vec::new();
         for (r, chain) in chains.iter().enumerate() {
-            check_radial(chain, r as u32 + 1, file)?;
+            check_coordinates(chain, r as u32 + 1, file)?;
+        }
+        check_planform(chains, file)?;
+        for (r, chain) in chains.iter().enumerate() {
+            check_root(chain, r as u32 + 1, file)?;
             for (j, &(p, line)) in chain.iter().enumerate() {
                 let flat = Point3::new(p.x, p.y, 0.0);
                 if j > 0 {
@@ -349,16 +353,6 @@ impl Skeleton {
             span: x_max,
             max_rest_z,
         };
-        if skel.chord <= 0.0 || skel.span <= 0.0 {
-            return Err(Error::input(
-                file,
-                None,
-                InputError::Other(format!(
-                    "the planform has chord {} mm and span {} mm: both must be positive (x is measured outward from the body midline)",
-                    skel.chord, skel.span
-                )),
-            ));
-        }
         for r in 1..skel.radials() {
             let n = skel.segments(r).min(skel.segments(r + 1));
             for s in 1..=n {
@@ -527,11 +521,13 @@ fn proper_crossing(
     (sa * sb < 0.0 && sc * sd < 0.0).then(|| a + (b - a) * (sa / (sa - sb)))
 }
 
-/// Refuses a joint beyond [`limits::MAX_COORDINATE_MM`] and a radial whose
-/// joint 0 is not its joint nearest the body (smallest x): a radial
-/// numbered from the margin inward would be driven from its tip.
-fn check_radial(chain: &[(Point3<f64>, usize)], radial: u32, file: &Path) -> Result<()> {
-    let at = |line: usize, what| Error::input(file, (line > 0).then_some(line), what);
+fn at_line(file: &Path, line: usize, what: InputError) -> Error {
+    Error::input(file, (line > 0).then_some(line), what)
+}
+
+/// Refuses a joint beyond [`limits::MAX_COORDINATE_MM`] (or NaN).
+fn check_coordinates(chain: &[(Point3<f64>, usize)], radial: u32, file: &Path) -> Result<()> {
+    let at = |line: usize, what| at_line(file, line, what);
     let max = limits::MAX_COORDINATE_MM;
     for (j, &(p, line)) in chain.iter().enumerate() {
         for (axis, value) in [("x", p.x), ("y", p.y), ("z", p.z)] {
@@ -549,6 +545,34 @@ fn check_radial(chain: &[(Point3<f64>, usize)], radial: u32, file: &Path) -> Res
             }
         }
     }
+    Ok(())
+}
+
+/// Refuses a planform with no span (every joint at x <= 0: a left fin, whose
+/// span would read as 0 mm) or no chord (every joint at one y).
+fn check_planform(chains: &[Vec<(Point3<f64>, usize)>], file: &Path) -> Result<()> {
+    let joints = || chains.iter().flatten();
+    // The first joint with the largest x names the line.
+    let outermost = joints().reduce(|a, b| if b.0.x > a.0.x { b } else { a });
+    let Some(&(outer, line)) = outermost else {
+        return Ok(());
+    };
+    if outer.x <= 0.0 {
+        let what = InputError::NoSpan { x_max: outer.x };
+        return Err(at_line(file, line, what));
+    }
+    let y = outer.y;
+    if joints().all(|(p, _)| p.y == y) {
+        return Err(at_line(file, 0, InputError::NoChord { y }));
+    }
+    Ok(())
+}
+
+/// Refuses a radial whose joint 0 is not its joint nearest the body
+/// (smallest x): a radial numbered from the margin inward would be driven
+/// from its tip.
+fn check_root(chain: &[(Point3<f64>, usize)], radial: u32, file: &Path) -> Result<()> {
+    let at = |line: usize, what| at_line(file, line, what);
     let (root, root_line) = chain[0];
     let inner = chain
         .iter()

@@ -243,3 +243,75 @@ fn a_problem_run_prints_its_warnings_on_stderr_not_stdout() {
     );
     assert!(!out.contains("flattened"), "a message on stdout: {out}");
 }
+
+#[test]
+fn a_left_fin_with_negative_x_is_told_to_mirror_not_given_span_0_mm() {
+    let dir = temp_dir("negative-x");
+    let p = dir.join("left.csv");
+    // Numbered from the root outward, but on the far side of the midline.
+    std::fs::write(
+        &p,
+        "radial,joint,x,y,z\n1,0,-30,0,0\n1,1,-20,0,0\n1,2,-10,0,0\n\
+         2,0,-30,10,0\n2,1,-20,10,0\n2,2,-10,10,0\n",
+    )
+    .expect("write");
+    let e = read_skeleton(&p, SkeletonOptions::default()).expect_err("refused");
+    assert!(
+        matches!(e.input_error(), Some(InputError::NoSpan { x_max }) if *x_max == -10.0),
+        "{e:?}"
+    );
+    let msg = e.to_string();
+    assert!(msg.starts_with(&format!("{}:4:", p.display())), "{msg}");
+    assert!(msg.contains("mirror") && !msg.contains("span 0"), "{msg}");
+    // Mirrored the other way (root at the midline, joints at -x), the
+    // message is the same, not "joint 1 is nearer the body".
+    std::fs::write(
+        &p,
+        "radial,joint,x,y,z\n1,0,0,0,0\n1,1,-10,0,0\n2,0,0,10,0\n2,1,-10,10,0\n",
+    )
+    .expect("write");
+    let (code, _, err) = raygait(
+        &["skeleton", "info", "--skeleton", &p.display().to_string()],
+        None,
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("mirror a left fin"), "{err}");
+    assert!(!err.contains("nearer the body"), "{err}");
+    std::fs::write(
+        &p,
+        "radial,joint,x,y,z\n1,0,0,5,0\n1,1,10,5,0\n2,0,0,5,0\n2,1,20,5,0\n",
+    )
+    .expect("write");
+    let e = read_skeleton(&p, SkeletonOptions::default()).expect_err("refused");
+    assert!(
+        matches!(e.input_error(), Some(InputError::NoChord { y }) if *y == 5.0),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted_in_a_deeplabcut_csv() {
+    let dir = temp_dir("bom-dlc");
+    let csv = with_bom(&dir, "dlc.csv", &shipped("data/tracks/dlc_example.csv"));
+    let config = shipped("data/tracks/dlc_example.toml");
+    let info = |track: &Path| {
+        raygait(
+            &[
+                "track",
+                "info",
+                "--track",
+                &track.display().to_string(),
+                "--dlc-config",
+                &config.display().to_string(),
+            ],
+            None,
+        )
+    };
+    let (code, plain, err) = info(&shipped("data/tracks/dlc_example.csv"));
+    assert_eq!(code, 0, "{err}");
+    let (code, bom, err) = info(&csv);
+    assert_eq!(code, 0, "a BOM is accepted: {err}");
+    let body = |s: &str| s.split_once(": ").map(|(_, b)| b.to_string());
+    assert_eq!(body(&plain), body(&bom), "the same track read");
+    assert!(bom.contains("6 stations, 60 frames"), "{bom}");
+}
