@@ -169,6 +169,20 @@ pub enum InputError {
         /// The limit (mm).
         max: f64,
     },
+    /// No joint lies outward of the body midline (x > 0): a left fin, or
+    /// x measured from the tip.
+    /// Reported at the line of the joint with the largest x.
+    #[error("every joint lies at x <= 0 (the largest x, on this line, is {x_max} mm): x is measured outward from the body midline, so a right fin has positive x; mirror a left fin (x -> -x)")]
+    NoSpan {
+        /// The largest x (mm).
+        x_max: f64,
+    },
+    /// The joints span no chord (all at one y).
+    #[error("every joint lies at y = {y} mm: the fin has no chord; y runs chord-wise, from the leading edge toward the tail")]
+    NoChord {
+        /// The y of every joint (mm).
+        y: f64,
+    },
     /// A radial whose joint 0 is not its joint nearest the body.
     #[error("radial {radial}: joint {joint} (x = {x} mm) is nearer the body than the root joint 0 (x = {root_x} mm): number each radial's joints from the fin root outward (is the radial reversed?)")]
     RootNotInnermost {
@@ -459,6 +473,15 @@ pub enum InputError {
     /// An envelope checkpoint is damaged or belongs to another run.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// A shard's file was given where the whole envelope is needed (a
+    /// query): a shard holds every `count`-th cell only.
+    #[error("is shard {index}/{count} of an envelope: it holds only every {count}th cell, so a query would take the other shards' cells for infeasible; join all {count} shard files with `raygait envelope merge` and query the merged envelope.json")]
+    ShardQuery {
+        /// The shard's index (1-based).
+        index: usize,
+        /// Number of shards.
+        count: usize,
+    },
     /// A track's chord station is not a fraction of the chord.
     #[error("column `station`: {value} is not a chord fraction in [0, 1] (0 = leading edge, 1 = trailing edge): give stations as fractions of the chord, not mm")]
     StationOutOfRange {
