@@ -51,8 +51,8 @@ echo "\`--dlc-zero-px\`, \`--out-dir\`, \`--out\` for one file, \`--strain-map\`
 echo "\`--deformed\`, \`--plots\`) still work for one release, with a warning."
 echo
 echo "Progress: the long runs (\`envelope\`, \`sensitivity sobol\`, \`sensitivity"
-echo "morris\`, \`hydro pareto\`, and \`run\` of an envelope, Sobol, Morris or calibrate"
-echo "problem) draw one progress bar on stderr: done/total, the rate (\"303 cells/s\","
+echo "morris\`, \`hydro pareto\`, and \`run\` of an envelope, Sobol, Morris, calibrate"
+echo "or coverage problem) draw one progress bar on stderr: done/total, the rate (\"303 cells/s\","
 echo "\"12.5 evaluations/s\"), time elapsed and left. \`fit\`, whose length is not"
 echo "known ahead, draws a spinner instead: its stage (\"least-squares start 2\"),"
 echo "the solver steps taken and their rate, and the time elapsed (\`--progress\`"

@@ -319,3 +319,25 @@ fn coverage_refuses_bad_problems_by_name() {
         assert!(!stderr.contains("panicked"), "case {i}: {stderr}");
     }
 }
+
+#[test]
+fn shipped_coverage_problems_load_with_the_documented_skeletons() {
+    for (name, replicates, methods) in [("coverage", 1000, 2), ("coverage_bootstrap", 300, 3)] {
+        let path = shipped(&format!("problems/paper/{name}.toml"));
+        let lp = raygait::studies::problem::load_problem(&path).expect("loads");
+        let Problem::Coverage(p) = lp.problem else {
+            panic!("{name}: not a coverage problem")
+        };
+        assert_eq!((p.replicates, p.methods.len()), (replicates, methods));
+        let names: Vec<&str> = p.skeletons.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(names, ["cownose", "atlantic", "generated"]);
+        for s in &p.skeletons[..2] {
+            let f = lp.file.resolve(s.file.as_ref().expect("a joint table"));
+            assert!(f.is_file(), "{}", f.display());
+        }
+        // docs/uncertainty.md quotes R = 24, S = 22 for the generated one.
+        let spec = p.skeletons[2].synth.as_ref().expect("generated");
+        let skel = raygait::synth::skeleton::generate(&spec.params()).expect("generates");
+        assert_eq!((skel.radials(), skel.max_segments()), (24, 22));
+    }
+}
