@@ -379,6 +379,25 @@ pub fn feasible_probability(
     })
 }
 
+/// The gait points [`feasible_probability`] evaluates for `gait` under
+/// `settings`: the given samples, or the shifted Sobol draws of the Normal
+/// gait (the mean alone when the covariance is zero), for other estimates
+/// over the same uncertainty (e.g. the fit figure's band). Errors as
+/// [`feasible_probability`] for the gait and the settings.
+pub fn gait_points(gait: &GaitUncertainty, settings: &FeasibilitySettings) -> Result<Vec<Gait>> {
+    settings.validate()?;
+    match gait {
+        GaitUncertainty::Normal { mean, cov } => {
+            mean.validate()?;
+            Ok(GaitOffsets::normal(cov, settings)?.around(mean))
+        }
+        GaitUncertainty::Samples(s) if s.is_empty() => {
+            Err(Error::setting("gait samples", "no gait samples given"))
+        }
+        GaitUncertainty::Samples(s) => Ok(s.clone()),
+    }
+}
+
 /// What every gait point needs besides its workspace.
 struct Context<'a> {
     skel: &'a Skeleton,

@@ -2,8 +2,10 @@
 //! one gait cycle, after Russo et al. (2015) figures 4b and 5b (vertical
 //! displacement normalized by chord against percent of the gait cycle).
 //! One panel per station on a shared vertical scale, data as points, the
-//! returned fit as a line and, when limits changed it, the unconstrained
-//! fit dashed.
+//! returned fit as a line in a shaded band, the 95% range of the model
+//! over the gait's uncertainty (the fit's covariance or its bootstrap
+//! refits, [`FitCurves::band`]), and, when limits changed it, the
+//! unconstrained fit dashed.
 
 use crate::analysis::fit::FitCurves;
 use crate::plot::kit::{de, headed, legend, Figure, FONT, NORMAL};
@@ -28,8 +30,16 @@ impl Figure for FitFigure<'_> {
         root.fill(&WHITE).map_err(de)?;
         let n = c.stations.len();
         let caption = format!(
-            "margin z / chord over one gait cycle at {n} chord station{}: tracked points, the returned fit as a line{}",
+            "margin z / chord over one gait cycle at {n} chord station{}: tracked points, the returned fit as a line{}{}",
             if n == 1 { "" } else { "s" },
+            if c.band.is_some() {
+                format!(
+                    " in its 95% band over the gait's uncertainty ({}, period held)",
+                    c.band_source
+                )
+            } else {
+                String::new()
+            },
             if c.unconstrained.is_some() {
                 ", the fit without limits dashed"
             } else {
@@ -49,6 +59,12 @@ impl Figure for FitFigure<'_> {
         c.model.iter().flatten().for_each(|&z| see(z));
         if let Some(u) = &c.unconstrained {
             u.iter().flatten().for_each(|&z| see(z));
+        }
+        if let Some(b) = &c.band {
+            b.iter().flatten().for_each(|&(l, h)| {
+                see(l);
+                see(h);
+            });
         }
         let pad = 0.06 * (hi - lo).max(1e-6);
         let (lo, hi) = (lo - pad, hi + pad);
@@ -78,6 +94,24 @@ impl Figure for FitFigure<'_> {
                 .bold_line_style(BLACK.mix(0.08))
                 .draw()
                 .map_err(de)?;
+            if let Some(b) = &c.band {
+                let upper = c
+                    .cycle
+                    .iter()
+                    .zip(&b[i])
+                    .map(|(&t, &(_, h))| (100.0 * t, h));
+                let lower = c.cycle.iter().zip(&b[i]).rev();
+                let outline: Vec<(f64, f64)> = upper
+                    .chain(lower.map(|(&t, &(l, _))| (100.0 * t, l)))
+                    .collect();
+                chart
+                    .draw_series(std::iter::once(Polygon::new(outline, MODEL.mix(0.3))))
+                    .map_err(de)?
+                    .label("95% band")
+                    .legend(|(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 20, y + 5)], MODEL.mix(0.3).filled())
+                    });
+            }
             chart
                 .draw_series(
                     c.data[i]

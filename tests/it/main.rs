@@ -14,6 +14,7 @@ mod envelope_objective;
 mod feasibility;
 mod findings;
 mod fit;
+mod fit_band;
 mod fit_ci;
 mod hydro;
 mod irjp;

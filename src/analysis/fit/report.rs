@@ -4,12 +4,15 @@
 use super::ci::CiMethod;
 use super::model::TrackModel;
 use super::{FitStatus, Loss, NX, SHORT_NAMES, UNKNOWN_NAMES};
-use crate::analysis::feasibility::{Feasibility, GaitUncertainty};
+use crate::analysis::feasibility::{
+    gait_points, Feasibility, FeasibilitySettings, GaitUncertainty,
+};
 use crate::error::Result;
 use crate::model::gait::Gait;
 use crate::model::regions::Verdict;
 use crate::model::skeleton::Skeleton;
 use crate::model::track::Track;
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// A 95% interval per unknown (file units); `null` when fixed or not
@@ -246,6 +249,13 @@ pub struct FitCurves {
     pub data: Vec<Vec<(f64, f64)>>,
     /// Whether the returned fit is the limited one (limits were given).
     pub limited: bool,
+    /// The 95% range of z / C over the gait's uncertainty, per station and
+    /// model point (2.5% and 97.5% quantiles over [`FitCurves::band_draws`]
+    /// gaits); `None` when the gait is exact.
+    pub band: Option<Vec<Vec<(f64, f64)>>>,
+    /// Where the band's gaits come from, e.g. `256 draws of Normal(gait,
+    /// Wald covariance)`.
+    pub band_source: String,
 }
 
 impl FitCurves {
@@ -276,6 +286,23 @@ impl FitCurves {
             let u = (track.times[s.frame] / outcome.period_s + outcome.gait.phase).rem_euclid(1.0);
             data[s.station].push((u, s.z_mm / skel.chord()));
         }
+        let draws = gait_points(&outcome.uncertainty, &FitCurves::band_draws())?;
+        let band = if draws.len() > 1 {
+            let curves = draws
+                .par_iter()
+                .map(|g| curve(g, period))
+                .collect::<Result<Vec<_>>>()?;
+            Some(quantile_band(&curves))
+        } else {
+            None
+        };
+        let band_source = match &outcome.uncertainty {
+            GaitUncertainty::Samples(s) => format!("{} bootstrap refits", s.len()),
+            GaitUncertainty::Normal { .. } => format!(
+                "{} quasi-random draws of Normal(gait, Wald covariance)",
+                draws.len()
+            ),
+        };
         Ok(FitCurves {
             stations: track.stations.clone(),
             cycle,
@@ -283,8 +310,43 @@ impl FitCurves {
             unconstrained,
             data,
             limited: outcome.unconstrained.is_some(),
+            band,
+            band_source,
         })
     }
+
+    /// The draws of a Normal gait for the band: 4 shifted replicates of 64
+    /// Sobol points (enough for 2.5% quantiles to about 0.1 of the band's
+    /// width); the period is held at the fit's.
+    pub fn band_draws() -> FeasibilitySettings {
+        FeasibilitySettings {
+            points: 64,
+            replicates: 4,
+            ..FeasibilitySettings::default()
+        }
+    }
+}
+
+/// Per station and point, the 2.5% and 97.5% quantiles (linear between
+/// order statistics) of `curves[draw][station][point]`.
+fn quantile_band(curves: &[Vec<Vec<f64>>]) -> Vec<Vec<(f64, f64)>> {
+    let n = curves.len();
+    let q = |v: &[f64], p: f64| {
+        let h = p * (n - 1) as f64;
+        let (i, f) = (h.floor() as usize, h.fract());
+        v[i] + f * (v[(i + 1).min(n - 1)] - v[i])
+    };
+    (0..curves[0].len())
+        .map(|i| {
+            (0..curves[0][i].len())
+                .map(|k| {
+                    let mut v: Vec<f64> = curves.iter().map(|c| c[i][k]).collect();
+                    v.sort_by(f64::total_cmp);
+                    (q(&v, 0.025), q(&v, 0.975))
+                })
+                .collect()
+        })
+        .collect()
 }
 
 impl FitSolution {
