@@ -516,6 +516,18 @@ pub enum InputError {
         /// Number of shards.
         count: usize,
     },
+    /// A cell of an envelope file (`index`: its place in `cells`) or of a
+    /// checkpoint (`index` absent; the line is the record's) that parses
+    /// but cannot be right.
+    #[error("{}cell {k}: {fault}: the file was edited or damaged; recompute it (delete a checkpoint to start over)", index.map_or(String::new(), |i| format!("cells[{i}], ")))]
+    BadCell {
+        /// Place in the envelope file's `cells` list (0-based).
+        index: Option<usize>,
+        /// The cell number k.
+        k: usize,
+        /// What is wrong.
+        fault: CellFault,
+    },
     /// A track's chord station is not a fraction of the chord.
     #[error("column `station`: {value} is not a chord fraction in [0, 1] (0 = leading edge, 1 = trailing edge): give stations as fractions of the chord, not mm")]
     StationOutOfRange {
@@ -590,6 +602,121 @@ pub enum InputError {
     /// Anything else, stated in words.
     #[error("{0}")]
     Other(String),
+}
+
+/// Why an envelope cell cannot be right (see [`InputError::BadCell`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum CellFault {
+    /// Its x, y are not the grid's values at its k.
+    OffGrid {
+        /// x found.
+        x: f64,
+        /// y found.
+        y: f64,
+    },
+    /// Values are given although the status is not `solved`, or missing
+    /// although it is.
+    ValuesVsStatus {
+        /// The status.
+        status: String,
+    },
+    /// A value is negative or not finite.
+    BadValue {
+        /// The key.
+        key: String,
+        /// The value.
+        value: f64,
+    },
+    /// A theta_max outside the envelope's bounds of theta_max (or, for
+    /// the theta_max of a best value, above the cell's largest theta_max).
+    OutOfBounds {
+        /// The key.
+        key: String,
+        /// The value (deg).
+        value: f64,
+        /// Lower bound (deg).
+        lo: f64,
+        /// Upper bound (deg).
+        hi: f64,
+    },
+    /// The limit does not go with the status (`strain` and `bound` with
+    /// `solved`, `infeasible` with `infeasible`, none otherwise).
+    LimitVsStatus {
+        /// The limit (`none` when absent).
+        limit: String,
+        /// The status.
+        status: String,
+    },
+    /// A binding link and region must be given exactly when the limit is
+    /// `strain` or `infeasible`.
+    LinkVsLimit {
+        /// The limit (`none` when absent).
+        limit: String,
+    },
+    /// The binding link is not a link of the skeleton.
+    NoSuchLink {
+        /// Radial r.
+        radial: usize,
+        /// Joint s.
+        joint: usize,
+    },
+    /// The binding region is not the region of the binding link.
+    WrongRegion {
+        /// The region named.
+        found: String,
+        /// The link's region.
+        expected: String,
+    },
+    /// A binding region whose name no region may have (control
+    /// characters, or longer than a name may be).
+    RegionName {
+        /// The name, escaped and clipped.
+        name: String,
+    },
+    /// A best value of a hydro objective where it does not belong.
+    Best {
+        /// Why not.
+        why: String,
+    },
+}
+
+impl fmt::Display for CellFault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CellFault::OffGrid { x, y } => write!(f, "x, y = {x}, {y} are not on the grid"),
+            CellFault::ValuesVsStatus { status } => write!(
+                f,
+                "values must be given exactly when the status is solved (it is `{status}`)"
+            ),
+            CellFault::BadValue { key, value } => {
+                write!(f, "`{key}` = {value} is negative or not finite")
+            }
+            CellFault::OutOfBounds { key, value, lo, hi } => {
+                write!(f, "`{key}` = {value} deg is outside [{lo}, {hi}] deg")
+            }
+            CellFault::LimitVsStatus { limit, status } => write!(
+                f,
+                "limit `{limit}` does not go with status `{status}` (strain or bound go with solved, infeasible with infeasible, none with the others)"
+            ),
+            CellFault::LinkVsLimit { limit } => write!(
+                f,
+                "a binding link and region are given exactly when the limit is strain or infeasible (it is `{limit}`)"
+            ),
+            CellFault::NoSuchLink { radial, joint } => write!(
+                f,
+                "binding link radial {radial}, joint {joint} is not a link of the skeleton"
+            ),
+            CellFault::WrongRegion { found, expected } => write!(
+                f,
+                "binding region `{found}` is not the region of its link (`{expected}`)"
+            ),
+            CellFault::RegionName { name } => write!(
+                f,
+                "binding region `{name}` is not a region name (1 to 80 printable characters)"
+            ),
+            CellFault::Best { why } => write!(f, "{why}"),
+        }
+    }
 }
 
 /// Why a polygon is degenerate. Edges and vertices are numbered from 1; edge

@@ -10,11 +10,12 @@
 //!   line per finished cell (the cell as compact JSON), each line followed
 //!   by a tab and the FNV-1a 64 checksum of the text before it, in hex. A
 //!   last line without its newline (a write cut short) is dropped and
-//!   recomputed; any other damaged line makes the checkpoint refused.
+//!   recomputed; any other damaged line, and a record whose cell the run
+//!   could not have made ([`Study::check_cell`]), makes the checkpoint
+//!   refused at its line before any cell is computed.
 //!   [`read_checkpoint`] reads it and [`Checkpoint`] appends to it.
 
-use crate::analysis::envelope::{Cell, CellLimit, Envelope, EnvelopeConfig, Shard};
-use crate::analysis::maxamp::Status;
+use crate::analysis::envelope::{Cell, CellLimit, Envelope, EnvelopeConfig, Shard, Study};
 use crate::error::{Error, InputError, Result};
 use crate::io::{fnv1a64, write_atomic};
 use std::collections::BTreeMap;
@@ -104,8 +105,8 @@ impl Envelope {
     }
 
     /// Checks the axes, the fingerprint, and that the cells are exactly
-    /// those of the envelope (or its shard), in order, with values on the
-    /// grid and consistent with their limit.
+    /// those of the envelope (or its shard), in order, each one that
+    /// [`Cell::check`] accepts.
     pub fn validate(&self, file: &Path) -> Result<()> {
         let c = &self.config;
         for (name, a) in [("x", &c.x), ("y", &c.y)] {
@@ -124,6 +125,13 @@ impl Envelope {
                 file,
                 None,
                 "the fingerprint does not match the config: the file was edited or damaged; recompute it".into(),
+            ));
+        }
+        if c.objective.is_hydro() && c.flow.is_none() {
+            return Err(env_error(
+                file,
+                None,
+                format!("the objective `{}` needs `config.flow`", c.objective),
             ));
         }
         if let Some(s) = self.shard {
@@ -150,42 +158,10 @@ impl Envelope {
                     ),
                 ));
             }
-            let (i, j) = c.ij(cell.k);
-            if cell.x != c.x.value(i) || cell.y != c.y.value(j) {
-                return Err(env_error(
-                    file,
-                    None,
-                    format!(
-                        "cell {}: x, y = {}, {} are not on the grid",
-                        cell.k, cell.x, cell.y
-                    ),
-                ));
-            }
-            let vals = [
-                cell.theta_max_deg,
-                cell.amplitude_mm,
-                cell.max_amplitude_mm,
-                cell.theta_at_max_amplitude_deg,
-            ];
-            let solved = cell.status == Status::Solved;
-            if vals.iter().any(|v| v.is_some() != solved) {
-                return Err(env_error(
-                    file,
-                    None,
-                    format!(
-                        "cell {}: values must be given exactly when the status is solved",
-                        cell.k
-                    ),
-                ));
-            }
-            if vals.iter().flatten().any(|v| !v.is_finite() || *v < 0.0) {
-                return Err(env_error(
-                    file,
-                    None,
-                    format!("cell {}: a value is negative or not finite", cell.k),
-                ));
-            }
-            self.check_best(cell, file)?;
+            cell.check(c).map_err(|fault| {
+                let (index, k) = (Some(n), cell.k);
+                Error::input(file, None, InputError::BadCell { index, k, fault })
+            })?;
         }
         if let Some(k) = expect.next() {
             return Err(env_error(
@@ -195,34 +171,6 @@ impl Envelope {
                     "cell {k} is missing: the file holds {} cells",
                     self.cells.len()
                 ),
-            ));
-        }
-        Ok(())
-    }
-
-    /// A cell's best value of a hydro objective: only in an envelope of
-    /// one, only for a solved cell, with its theta_max, finite.
-    fn check_best(&self, cell: &Cell, file: &Path) -> Result<()> {
-        let objective = self.config.objective;
-        let bad = |why: &str| Err(env_error(file, None, format!("cell {}: {why}", cell.k)));
-        let best = [cell.best_value, cell.theta_at_best_deg];
-        if !objective.is_hydro() && best.iter().any(Option::is_some) {
-            return bad("`best_value` belongs to envelopes of a hydro objective; this one's is the amplitude");
-        }
-        if cell.best_value.is_some() != cell.theta_at_best_deg.is_some() {
-            return bad("`best_value` and `theta_at_best_deg` come together");
-        }
-        if cell.best_value.is_some() && cell.status != Status::Solved {
-            return bad("a best value is given only when the status is solved");
-        }
-        if best.iter().flatten().any(|v| !v.is_finite()) {
-            return bad("the best value is not finite");
-        }
-        if objective.is_hydro() && self.config.flow.is_none() {
-            return Err(env_error(
-                file,
-                None,
-                format!("the objective `{objective}` needs `config.flow`"),
             ));
         }
         Ok(())
@@ -318,14 +266,13 @@ pub struct Resumed {
     pub has_header: bool,
 }
 
-/// Reads a checkpoint, refusing it when it belongs to other inputs or a
-/// record is damaged. A missing file is an empty checkpoint.
-pub fn read_checkpoint(
-    path: &Path,
-    fingerprint: &str,
-    cells: usize,
-    shard: Option<Shard>,
-) -> Result<Resumed> {
+/// Reads the checkpoint of `study` (or of its `shard`), refusing it when it
+/// belongs to other inputs, a record is damaged, or a record's cell is not
+/// one the study could have made ([`Study::check_cell`]: values, grid,
+/// links, regions), at the record's line. A missing file is an empty
+/// checkpoint.
+pub fn read_checkpoint(path: &Path, study: &Study, shard: Option<Shard>) -> Result<Resumed> {
+    let (fingerprint, cells) = (&study.config.fingerprint(), study.config.cells());
     let bytes = match std::fs::metadata(path) {
         Ok(_) => crate::io::read(path)?,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
@@ -391,6 +338,10 @@ pub fn read_checkpoint(
                 format!("cell {} is not part of this run", cell.k),
             ));
         }
+        study.check_cell(&cell).map_err(|fault| {
+            let (index, k) = (None, cell.k);
+            Error::input(path, Some(lineno), InputError::BadCell { index, k, fault })
+        })?;
         if out.get(&cell.k).is_some_and(|c| *c != cell) {
             return Err(bad(
                 lineno,

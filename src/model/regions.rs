@@ -38,6 +38,14 @@ use crate::model::skeleton::Skeleton;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
+/// Whether `name` may name a region: 1 to [`crate::error::CLIP`]
+/// characters, none a control character (names reach the terminal).
+pub fn is_region_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.chars().count() <= crate::error::CLIP
+        && !name.chars().any(char::is_control)
+}
+
 /// One region of a region file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -302,10 +310,7 @@ impl RegionSet {
         for (i, r) in self.regions.iter().enumerate() {
             let at = lines.get(i).copied().unwrap_or_default();
             let region = r.name.clone();
-            if r.name.is_empty()
-                || r.name.chars().count() > crate::error::CLIP
-                || r.name.chars().any(char::is_control)
-            {
+            if !is_region_name(&r.name) {
                 let name = crate::error::clip(&r.name);
                 return Err(bad(at.name, InputError::RegionName { name }));
             }

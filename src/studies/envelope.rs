@@ -85,7 +85,7 @@ pub fn run(
     let out = OutputSet::open(out_dir)?;
     crate::io::create_folder(out_dir)?;
     let ckpt = out_dir.join(checkpoint_name(shard));
-    let resumed = read_checkpoint(&ckpt, &fingerprint, total, shard)?;
+    let resumed = read_checkpoint(&ckpt, study, shard)?;
     let mut notes = out.warnings().to_vec();
     if resumed.torn_tail {
         notes.push(format!(

@@ -25,6 +25,7 @@
 //! and the run with checkpoint, resume and shards is
 //! `crate::studies::envelope`.
 
+mod check;
 mod grid;
 mod query;
 

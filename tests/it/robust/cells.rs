@@ -54,3 +54,206 @@ fn a_shard_file_is_refused_by_query_naming_merge_not_counted_as_infeasible() {
         );
     }
 }
+
+/// The arguments that remake tests/data/envelope_v1 (cwd: the repository).
+fn v1_args(out: &Path) -> Vec<String> {
+    [
+        "envelope",
+        "--skeleton",
+        "data/skeletons/cownose.csv",
+        "--regions",
+        "data/regions/cownose.toml",
+        "--x",
+        "nc:0:1:3",
+        "--y",
+        "ns:0:1:2",
+        "--fix",
+        "delta=0.5",
+        "--out",
+        &out.display().to_string(),
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+fn checked(text: &str) -> String {
+    format!("{text}\t{:016x}\n", raygait::io::fnv1a64(text.as_bytes()))
+}
+
+/// A checkpoint of the shipped envelope's run holding all its cells, the
+/// one at `edit` (0-based) changed by `change` on its JSON object.
+fn checkpoint(env: &Envelope, edit: usize, change: &dyn Fn(&mut serde_json::Value)) -> String {
+    let header = format!(
+        "raygait-envelope-checkpoint 1 {} {} whole",
+        env.fingerprint,
+        env.cells.len()
+    );
+    let mut text = checked(&header);
+    for (n, cell) in env.cells.iter().enumerate() {
+        let mut v = serde_json::to_value(cell).expect("cell");
+        if n == edit {
+            change(&mut v);
+        }
+        text.push_str(&checked(&v.to_string()));
+    }
+    text
+}
+
+fn run_v1(out: &Path) -> (i32, String, String) {
+    let args = v1_args(out);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    raygait(&args, None)
+}
+
+#[test]
+fn a_checkpoint_cell_that_passes_its_checksum_but_cannot_be_right_is_refused_at_its_line() {
+    let dir = temp_dir("ckpt-meaning");
+    let env = shipped_envelope();
+    // The crafted checkpoint, unedited, resumes every cell and remakes the
+    // shipped envelope byte for byte: the crafting is right.
+    let out = dir.join("good");
+    std::fs::create_dir_all(&out).expect("dir");
+    std::fs::write(out.join("envelope.ckpt"), checkpoint(&env, 0, &|_| ())).expect("write");
+    let (code, stdout, err) = run_v1(&out);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("0 computed, 6 resumed"), "{stdout}");
+    assert_eq!(
+        std::fs::read(out.join("envelope.json")).expect("json"),
+        std::fs::read(shipped("tests/data/envelope_v1/envelope.json")).expect("shipped")
+    );
+    let other_region = if env.cells[3].binding_region.as_deref() == Some("P1") {
+        "P2"
+    } else {
+        "P1"
+    };
+    let set = |key: &'static str, value: serde_json::Value| {
+        move |v: &mut serde_json::Value| v[key] = value.clone()
+    };
+    let cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>, &str)> = vec![
+        (
+            "off-grid",
+            Box::new(set("x", 0.25.into())),
+            "not on the grid",
+        ),
+        (
+            "theta",
+            Box::new(set("theta_max_deg", 50.0.into())),
+            "`theta_max_deg` = 50 deg is outside [0, 10] deg",
+        ),
+        (
+            "amplitude",
+            Box::new(set("amplitude_mm", (-1.0).into())),
+            "`amplitude_mm` = -1 is negative",
+        ),
+        (
+            "status",
+            Box::new(set("status", "infeasible".into())),
+            "exactly when the status is solved",
+        ),
+        (
+            "limit",
+            Box::new(set("limit", "bound".into())),
+            "given exactly when the limit is strain or infeasible",
+        ),
+        (
+            "link",
+            Box::new(set(
+                "binding_link",
+                serde_json::json!({"radial": 99, "joint": 3}),
+            )),
+            "radial 99, joint 3 is not a link of the skeleton",
+        ),
+        (
+            "region",
+            Box::new(set("binding_region", other_region.into())),
+            "is not the region of its link",
+        ),
+        (
+            "escape",
+            Box::new(set("binding_region", "\u{1b}[31mred".into())),
+            "\\u{1b}[31mred",
+        ),
+    ];
+    for (name, change, says) in cases {
+        let out = dir.join(name);
+        std::fs::create_dir_all(&out).expect("dir");
+        let ckpt = out.join("envelope.ckpt");
+        let text = checkpoint(&env, 3, &*change);
+        std::fs::write(&ckpt, &text).expect("write");
+        let (code, stdout, err) = run_v1(&out);
+        assert_eq!(code, 1, "{name}: {stdout}{err}");
+        assert!(
+            err.contains(&format!("{}:5: checkpoint: cell 3: ", ckpt.display()))
+                || err.contains(&format!("{}:5: cell 3: ", ckpt.display())),
+            "{name}: the record's line and cell: {err}"
+        );
+        assert!(err.contains(says), "{name}: {err}");
+        assert!(!err.contains('\u{1b}'), "{name}: escaped: {err:?}");
+        assert_eq!(
+            std::fs::read_to_string(&ckpt).expect("kept"),
+            text,
+            "{name}: refused before any new work"
+        );
+        assert!(!out.join("envelope.json").exists(), "{name}");
+    }
+}
+
+#[test]
+fn an_envelope_cell_that_cannot_be_right_is_refused_with_its_place() {
+    let dir = temp_dir("env-meaning");
+    let text =
+        std::fs::read_to_string(shipped("tests/data/envelope_v1/envelope.json")).expect("shipped");
+    let edit = |change: &dyn Fn(&mut serde_json::Value)| {
+        let mut v: serde_json::Value = serde_json::from_str(&text).expect("json");
+        change(&mut v["cells"][4]);
+        let p = dir.join("e.json");
+        std::fs::write(&p, serde_json::to_string_pretty(&v).expect("json")).expect("write");
+        p
+    };
+    let p = edit(&|_| ());
+    Envelope::read(&p).expect("the unedited rewrite reads");
+    for (change, says) in [
+        (
+            &(|c: &mut serde_json::Value| c["theta_at_max_amplitude_deg"] = 11.0.into())
+                as &dyn Fn(&mut serde_json::Value),
+            "`theta_at_max_amplitude_deg` = 11 deg is outside",
+        ),
+        (
+            &|c: &mut serde_json::Value| c["binding_link"] = serde_json::Value::Null,
+            "binding link and region",
+        ),
+        (
+            &|c: &mut serde_json::Value| c["limit"] = "infeasible".into(),
+            "does not go with status `solved`",
+        ),
+    ] {
+        let p = edit(change);
+        let e = Envelope::read(&p).expect_err("refused");
+        assert!(
+            matches!(
+                e.input_error(),
+                Some(InputError::BadCell {
+                    index: Some(4),
+                    k: 4,
+                    ..
+                })
+            ),
+            "{e:?}"
+        );
+        let msg = e.to_string();
+        assert!(msg.contains("cells[4], cell 4: "), "{msg}");
+        assert!(msg.contains(says), "{msg}");
+        let (code, _, err) = raygait(
+            &[
+                "envelope",
+                "query",
+                &p.display().to_string(),
+                "--amplitude",
+                "3",
+            ],
+            None,
+        );
+        assert_eq!(code, 1, "{err}");
+        assert!(err.contains(says), "{err}");
+    }
+}
