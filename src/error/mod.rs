@@ -8,15 +8,17 @@
 
 //!
 //! The families live in their own files: [`Location`] (where), [`InputError`]
-//! and [`PolygonFault`] (what is wrong with an input), and the text helpers
+//! [`PolygonFault`] and [`CellFault`] (what is wrong with an input), and the text helpers
 //! [`toml_error`] and [`clip`]. Every item is re-exported here, so
 //! `raygait::error::InputError` and the like are the paths to use.
 
+mod cell;
 mod input;
 mod location;
 mod polygon;
 mod text;
 
+pub use cell::CellFault;
 pub use input::InputError;
 pub use location::Location;
 pub use polygon::PolygonFault;
