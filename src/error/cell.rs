@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-/// Why an envelope cell cannot be right (see [`InputError::BadCell`]).
+/// Why an envelope cell cannot be right (see [`InputError::BadCell`](super::InputError::BadCell)).
 #[derive(Debug, Clone, PartialEq)]
 pub enum CellFault {
     /// Its x, y are not the grid's values at its k.

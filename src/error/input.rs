@@ -491,8 +491,9 @@ pub enum InputError {
         index: Option<usize>,
         /// The cell number k.
         k: usize,
-        /// What is wrong.
-        fault: CellFault,
+        /// What is wrong (boxed: it is the largest fault, and errors stay
+        /// small on the happy path).
+        fault: Box<CellFault>,
     },
     /// A track's chord station is not a fraction of the chord.
     #[error("column `station`: {value} is not a chord fraction in [0, 1] (0 = leading edge, 1 = trailing edge): give stations as fractions of the chord, not mm")]

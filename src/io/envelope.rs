@@ -160,7 +160,15 @@ impl Envelope {
             }
             cell.check(c).map_err(|fault| {
                 let (index, k) = (Some(n), cell.k);
-                Error::input(file, None, InputError::BadCell { index, k, fault })
+                Error::input(
+                    file,
+                    None,
+                    InputError::BadCell {
+                        index,
+                        k,
+                        fault: Box::new(fault),
+                    },
+                )
             })?;
         }
         if let Some(k) = expect.next() {
@@ -340,7 +348,15 @@ pub fn read_checkpoint(path: &Path, study: &Study, shard: Option<Shard>) -> Resu
         }
         study.check_cell(&cell).map_err(|fault| {
             let (index, k) = (None, cell.k);
-            Error::input(path, Some(lineno), InputError::BadCell { index, k, fault })
+            Error::input(
+                path,
+                Some(lineno),
+                InputError::BadCell {
+                    index,
+                    k,
+                    fault: Box::new(fault),
+                },
+            )
         })?;
         if out.get(&cell.k).is_some_and(|c| *c != cell) {
             return Err(bad(

@@ -105,6 +105,9 @@ fn run_v1(out: &Path) -> (i32, String, String) {
     raygait(&args, None)
 }
 
+/// One edit of a checkpoint record.
+type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+
 #[test]
 fn a_checkpoint_cell_that_passes_its_checksum_but_cannot_be_right_is_refused_at_its_line() {
     let dir = temp_dir("ckpt-meaning");
@@ -129,7 +132,7 @@ fn a_checkpoint_cell_that_passes_its_checksum_but_cannot_be_right_is_refused_at_
     let set = |key: &'static str, value: serde_json::Value| {
         move |v: &mut serde_json::Value| v[key] = value.clone()
     };
-    let cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>, &str)> = vec![
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "off-grid",
             Box::new(set("x", 0.25.into())),
