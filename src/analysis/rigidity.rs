@@ -530,7 +530,7 @@ pub fn check_files(
                 return Err(Error::input(
                     deformed,
                     None,
-                    InputError::Other(format!(
+                    InputError::other(None, format!(
                         "no radial is in both {} and this file: digitize the same radial(s) in both scans, numbered alike",
                         flat.display()
                     )),

@@ -197,9 +197,16 @@ pub enum InputError {
         /// The crossing point, y (mm).
         y: f64,
     },
-    /// A TOML document could not be parsed or has unknown/missing keys.
-    #[error("{0}")]
-    Toml(String),
+    /// A TOML document could not be parsed, or a value has the wrong type, or
+    /// a key is missing or repeated (see [`InputError::toml`]).
+    #[error("{reason}")]
+    Toml {
+        /// The key the fault names, when the parser names one (a missing or
+        /// repeated key).
+        key: Option<String>,
+        /// The parser's message.
+        reason: String,
+    },
     /// A value is outside its allowed range.
     #[error("`{item}` = {value}: {reason}")]
     OutOfRange {
@@ -454,11 +461,22 @@ pub enum InputError {
         what: String,
     },
     /// An envelope file is malformed or inconsistent.
-    #[error("{0}")]
-    Envelope(String),
+    #[error("{}{reason}", lead(item, ": "))]
+    Envelope {
+        /// The part of the file at fault, when it is one part: a key
+        /// (`config.x`) or a cell (`cell 17`).
+        item: Option<String>,
+        /// What is wrong and what would fix it.
+        reason: String,
+    },
     /// An envelope checkpoint is damaged or belongs to another run.
-    #[error("checkpoint: {0}")]
-    Checkpoint(String),
+    #[error("checkpoint: {}{reason}", lead(&cell.map(|k| format!("cell {k}")), " "))]
+    Checkpoint {
+        /// The cell a record holds, when the fault is in that cell's record.
+        cell: Option<usize>,
+        /// What is wrong and what would fix it.
+        reason: String,
+    },
     /// A track's chord station is not a fraction of the chord.
     #[error("column `station`: {value} is not a chord fraction in [0, 1] (0 = leading edge, 1 = trailing edge): give stations as fractions of the chord, not mm")]
     StationOutOfRange {
@@ -519,9 +537,23 @@ pub enum InputError {
         /// The body parts the file has.
         available: String,
     },
-    /// The DeepLabCut individual to use is not determined.
-    #[error("{0}")]
-    DlcIndividual(String),
+    /// The DeepLabCut individual to use is not determined: the one asked for
+    /// is not in the file, or none was asked for and the file tracks several.
+    #[error("{}", match asked {
+        Some(i) => format!("individual `{i}` is not in the file; it has: {}", available.join(", ")),
+        None => format!(
+            "the file tracks {} individuals ({}): choose one with --dlc-individual or `individual`",
+            available.len(),
+            available.join(", ")
+        ),
+    })]
+    DlcIndividual {
+        /// The individual asked for (`--dlc-individual`, `individual`).
+        asked: Option<String>,
+        /// The individuals the file has (when none was asked for, the
+        /// animals only, without DeepLabCut's `single`).
+        available: Vec<String>,
+    },
     /// DeepLabCut frame indices repeat or go back.
     #[error("frame {frame} comes after frame {previous}: frame indices must increase")]
     FrameOrder {
@@ -530,7 +562,49 @@ pub enum InputError {
         /// Previous frame index.
         previous: u64,
     },
-    /// Anything else, stated in words.
-    #[error("{0}")]
-    Other(String),
+    /// A CSV row the reader cannot split into fields (an unclosed quote, a
+    /// stray byte).
+    #[error("unreadable CSV row: {reason}")]
+    UnreadableRow {
+        /// The CSV reader's message.
+        reason: String,
+    },
+    /// Any other fault, stated in words.
+    #[error("{}{reason}", lead(item, ": "))]
+    Other {
+        /// The entry at fault (`[box.cownose]`, `radial 3, joint 2`), when
+        /// the fault is in one entry.
+        item: Option<String>,
+        /// What is wrong and what would fix it.
+        reason: String,
+    },
+}
+
+impl InputError {
+    /// A TOML fault from the parser's `message`; the key is taken from the
+    /// message where serde names one (`missing field `k``, `duplicate key
+    /// `k``, `duplicate field `k``).
+    pub fn toml(message: impl Into<String>) -> Self {
+        let reason = message.into();
+        let key = ["missing field `", "duplicate key `", "duplicate field `"]
+            .iter()
+            .find_map(|p| reason.split_once(p))
+            .and_then(|(_, rest)| rest.split_once('`'))
+            .map(|(k, _)| k.to_string());
+        InputError::Toml { key, reason }
+    }
+
+    /// A fault with no variant of its own, in the entry `item` if it is in one.
+    pub fn other(item: Option<String>, reason: impl Into<String>) -> Self {
+        InputError::Other {
+            item,
+            reason: reason.into(),
+        }
+    }
+}
+
+/// `item` and `sep` when there is an item, else nothing: the lead-in of a
+/// message that names its item.
+fn lead(item: &Option<String>, sep: &str) -> String {
+    item.as_ref().map_or(String::new(), |i| format!("{i}{sep}"))
 }

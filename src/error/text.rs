@@ -29,7 +29,7 @@ pub fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
                 .map(|i| i + 1)
         });
     let what = unknown.map_or_else(
-        || InputError::Toml(clip(msg)),
+        || InputError::toml(clip(msg)),
         |(key, rest)| InputError::UnknownKey {
             key: clip(key),
             allowed: rest

@@ -450,9 +450,10 @@ pub fn pattern_arcs(skel: &Skeleton, pattern: &Pattern, source: &Path) -> Result
                 return Err(Error::input(
                     source,
                     None,
-                    InputError::Other(format!(
-                        "radial {r}, joint {j}: the changed joint line does not cross the radial; use a smaller change"
-                    )),
+                    InputError::other(
+                        Some(format!("radial {r}, joint {j}")),
+                        "the changed joint line does not cross the radial; use a smaller change",
+                    ),
                 ));
             };
             if s <= 0.0 || s >= path.length() {

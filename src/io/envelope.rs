@@ -30,7 +30,26 @@ pub const VERSION: u32 = 1;
 const CHECKPOINT_MAGIC: &str = "raygait-envelope-checkpoint";
 
 fn env_error(file: &Path, line: Option<usize>, what: String) -> Error {
-    Error::input(file, line, InputError::Envelope(what))
+    Error::input(
+        file,
+        line,
+        InputError::Envelope {
+            item: None,
+            reason: what,
+        },
+    )
+}
+
+/// An envelope fault in one part of the file: a key or a cell.
+fn part_error(file: &Path, item: String, reason: impl Into<String>) -> Error {
+    Error::input(
+        file,
+        None,
+        InputError::Envelope {
+            item: Some(item),
+            reason: reason.into(),
+        },
+    )
 }
 
 impl EnvelopeConfig {
@@ -110,7 +129,7 @@ impl Envelope {
         let c = &self.config;
         for (name, a) in [("x", &c.x), ("y", &c.y)] {
             a.validate()
-                .map_err(|e| env_error(file, None, format!("config.{name}: {e}")))?;
+                .map_err(|e| part_error(file, format!("config.{name}"), e.to_string()))?;
         }
         if c.x.param == c.y.param {
             return Err(env_error(
@@ -152,13 +171,10 @@ impl Envelope {
             }
             let (i, j) = c.ij(cell.k);
             if cell.x != c.x.value(i) || cell.y != c.y.value(j) {
-                return Err(env_error(
+                return Err(part_error(
                     file,
-                    None,
-                    format!(
-                        "cell {}: x, y = {}, {} are not on the grid",
-                        cell.k, cell.x, cell.y
-                    ),
+                    format!("cell {}", cell.k),
+                    format!("x, y = {}, {} are not on the grid", cell.x, cell.y),
                 ));
             }
             let vals = [
@@ -169,20 +185,17 @@ impl Envelope {
             ];
             let solved = cell.status == Status::Solved;
             if vals.iter().any(|v| v.is_some() != solved) {
-                return Err(env_error(
+                return Err(part_error(
                     file,
-                    None,
-                    format!(
-                        "cell {}: values must be given exactly when the status is solved",
-                        cell.k
-                    ),
+                    format!("cell {}", cell.k),
+                    "values must be given exactly when the status is solved",
                 ));
             }
             if vals.iter().flatten().any(|v| !v.is_finite() || *v < 0.0) {
-                return Err(env_error(
+                return Err(part_error(
                     file,
-                    None,
-                    format!("cell {}: a value is negative or not finite", cell.k),
+                    format!("cell {}", cell.k),
+                    "a value is negative or not finite",
                 ));
             }
             self.check_best(cell, file)?;
@@ -204,7 +217,7 @@ impl Envelope {
     /// one, only for a solved cell, with its theta_max, finite.
     fn check_best(&self, cell: &Cell, file: &Path) -> Result<()> {
         let objective = self.config.objective;
-        let bad = |why: &str| Err(env_error(file, None, format!("cell {}: {why}", cell.k)));
+        let bad = |why: &str| Err(part_error(file, format!("cell {}", cell.k), why));
         let best = [cell.best_value, cell.theta_at_best_deg];
         if !objective.is_hydro() && best.iter().any(Option::is_some) {
             return bad("`best_value` belongs to envelopes of a hydro objective; this one's is the amplitude");
@@ -337,15 +350,15 @@ pub fn read_checkpoint(
         }
         Err(e) => return Err(Error::io(path, e)),
     };
-    let bad =
-        |line: usize, what: String| Error::input(path, Some(line), InputError::Checkpoint(what));
+    let fault = |line: Option<usize>, cell: Option<usize>, reason: String| {
+        Error::input(path, line, InputError::Checkpoint { cell, reason })
+    };
+    let bad = |line: usize, reason: String| fault(Some(line), None, reason);
     let text = std::str::from_utf8(&bytes).map_err(|_| {
-        Error::input(
-            path,
+        fault(
             None,
-            InputError::Checkpoint(
-                "not text: the checkpoint is damaged; delete it to start over".into(),
-            ),
+            None,
+            "not text: the checkpoint is damaged; delete it to start over".into(),
         )
     })?;
     let torn_tail = !text.is_empty() && !text.ends_with('\n');
@@ -386,15 +399,17 @@ pub fn read_checkpoint(
         let cell: Cell = serde_json::from_str(body)
             .map_err(|e| bad(lineno, format!("record is not a cell: {e}")))?;
         if cell.k >= cells || shard.is_some_and(|s| !s.owns(cell.k)) {
-            return Err(bad(
-                lineno,
-                format!("cell {} is not part of this run", cell.k),
+            return Err(fault(
+                Some(lineno),
+                Some(cell.k),
+                "is not part of this run".into(),
             ));
         }
         if out.get(&cell.k).is_some_and(|c| *c != cell) {
-            return Err(bad(
-                lineno,
-                format!("cell {} is recorded twice with different values", cell.k),
+            return Err(fault(
+                Some(lineno),
+                Some(cell.k),
+                "is recorded twice with different values".into(),
             ));
         }
         out.insert(cell.k, cell);

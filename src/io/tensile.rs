@@ -86,9 +86,12 @@ impl Descriptors {
                 return Err(Error::input(
                     &at.file,
                     at.line,
-                    InputError::Other(format!(
-                        "`{key}` is given twice, `{old}` ({old_at}) and `{value}`: keep one"
-                    )),
+                    InputError::other(
+                        None,
+                        format!(
+                            "`{key}` is given twice, `{old}` ({old_at}) and `{value}`: keep one"
+                        ),
+                    ),
                 ));
             }
         }
@@ -488,7 +491,7 @@ fn line_at(text: &str, offset: usize) -> usize {
 fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, file: &Path) -> Result<T> {
     toml::from_str(text).map_err(|e| {
         let line = e.span().map(|s| line_at(text, s.start));
-        Error::input(file, line, InputError::Toml(e.message().trim().to_string()))
+        Error::input(file, line, InputError::toml(e.message().trim()))
     })
 }
 
@@ -526,10 +529,13 @@ pub fn read_sidecar(path: &Path) -> Result<BTreeMap<PathBuf, Descriptors>> {
             return Err(Error::input(
                 path,
                 Some(line),
-                InputError::Other(format!(
+                InputError::other(
+                    None,
+                    format!(
                     "`{}` has a second [[sample]] entry (the first is on line {first}): keep one",
                     e.file.get_ref()
-                )),
+                ),
+                ),
             ));
         }
         first_line.insert(id.clone(), line);
@@ -618,10 +624,13 @@ pub fn load_tests(paths: &[PathBuf]) -> Result<Vec<Sample>> {
                 return Err(Error::input(
                     s,
                     None,
-                    InputError::Other(format!(
-                        "`{}` is described by two sidecars: keep one entry",
-                        id.display()
-                    )),
+                    InputError::other(
+                        None,
+                        format!(
+                            "`{}` is described by two sidecars: keep one entry",
+                            id.display()
+                        ),
+                    ),
                 ));
             }
             entries.insert(id, d);

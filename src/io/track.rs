@@ -47,7 +47,9 @@ fn records(text: &str, file: &Path) -> Result<Vec<(usize, csv::StringRecord)>> {
             Error::input(
                 file,
                 line,
-                InputError::Other(format!("unreadable CSV row: {e}")),
+                InputError::UnreadableRow {
+                    reason: e.to_string(),
+                },
             )
         })?;
         let line = record.position().map_or(0, |p| p.line() as usize);
@@ -156,7 +158,7 @@ impl DlcConfig {
             let line = e
                 .span()
                 .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-            Error::input(path, line, InputError::Toml(e.message().trim().to_string()))
+            Error::input(path, line, InputError::toml(e.message().trim()))
         })
     }
 }
@@ -261,7 +263,7 @@ fn dlc_header(rows: &[(usize, csv::StringRecord)], file: &Path) -> Result<DlcHea
         return Err(Error::input(
             file,
             Some(rows[depth - 1].0),
-            InputError::Other(format!(
+            InputError::other(None, format!(
                 "DeepLabCut header has {width} columns: expected the frame index and x, y, likelihood per body part (1 + 3k columns)"
             )),
         ));
@@ -297,7 +299,7 @@ fn dlc_header(rows: &[(usize, csv::StringRecord)], file: &Path) -> Result<DlcHea
             return Err(Error::input(
                 file,
                 Some(*bline),
-                InputError::Other(format!(
+                InputError::other(None, format!(
                     "DeepLabCut columns {}-{} name different body parts: each body part needs its x, y, likelihood together",
                     2 + 3 * k,
                     4 + 3 * k
@@ -333,10 +335,10 @@ fn dlc_individual(
                 return Err(Error::input(
                     file,
                     Some(rows[1].0),
-                    InputError::DlcIndividual(format!(
-                        "individual `{i}` is not in the file; it has: {}",
-                        all.join(", ")
-                    )),
+                    InputError::DlcIndividual {
+                        asked: Some(i.clone()),
+                        available: all.iter().map(|s| s.to_string()).collect(),
+                    },
                 ))
             }
             None if animals.len() == 1 => animals[0].to_string(),
@@ -344,11 +346,10 @@ fn dlc_individual(
                 return Err(Error::input(
                     file,
                     Some(rows[1].0),
-                    InputError::DlcIndividual(format!(
-                        "the file tracks {} individuals ({}): choose one with --dlc-individual or `individual`",
-                        animals.len(),
-                        animals.join(", ")
-                    )),
+                    InputError::DlcIndividual {
+                        asked: None,
+                        available: animals.iter().map(|s| s.to_string()).collect(),
+                    },
                 ))
             }
         }
@@ -494,15 +495,17 @@ pub fn read_track(path: &Path, dlc: Option<&DlcOptions>) -> Result<Track> {
         (true, None) => Err(Error::input(
             path,
             Some(1),
-            InputError::Other(
-                "this is a DeepLabCut file: give its body-part map and scale (--dlc-config FILE, or --dlc-map, --px-per-mm, --fps and a rest plane)".into(),
+            InputError::other(
+                None,
+                "this is a DeepLabCut file: give its body-part map and scale (--dlc-config FILE, or --dlc-map, --px-per-mm, --fps and a rest plane)",
             ),
         )),
         (false, Some(_)) => Err(Error::input(
             path,
             Some(1),
-            InputError::Other(
-                "DeepLabCut options were given but the file has no `scorer` header row: a tidy track needs no --dlc-* options".into(),
+            InputError::other(
+                None,
+                "DeepLabCut options were given but the file has no `scorer` header row: a tidy track needs no --dlc-* options",
             ),
         )),
         (false, None) => parse_tidy(text, path),

@@ -273,12 +273,10 @@ impl Skeleton {
                 return Err(Error::input(
                     file,
                     None,
-                    InputError::Other(format!(
-                        "radial {}: joint at ({}, {}) is not finite",
-                        r + 1,
-                        p.x,
-                        p.y
-                    )),
+                    InputError::other(
+                        Some(format!("radial {}", r + 1)),
+                        format!("joint at ({}, {}) is not finite", p.x, p.y),
+                    ),
                 ));
             }
         }
@@ -353,7 +351,7 @@ impl Skeleton {
             return Err(Error::input(
                 file,
                 None,
-                InputError::Other(format!(
+                InputError::other(None, format!(
                     "the planform has chord {} mm and span {} mm: both must be positive (x is measured outward from the body midline)",
                     skel.chord, skel.span
                 )),
@@ -600,7 +598,9 @@ pub fn parse_joint_table(bytes: &[u8], file: &Path) -> Result<Vec<JointRow>> {
             Error::input(
                 file,
                 line,
-                InputError::Other(crate::error::clip(&format!("unreadable CSV row: {e}"))),
+                InputError::UnreadableRow {
+                    reason: crate::error::clip(&e.to_string()),
+                },
             )
         })?;
         let line = record.position().map_or(0, |p| p.line() as usize);

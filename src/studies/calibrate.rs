@@ -210,7 +210,16 @@ pub struct CalibrateReport {
 }
 
 fn bad(file: &ProblemFile, what: String) -> Error {
-    Error::input(&file.path, None, InputError::Other(what))
+    Error::input(&file.path, None, InputError::other(None, what))
+}
+
+/// A fault in the `[box.<name>]` table of the problem file.
+fn bad_box(file: &ProblemFile, name: &str, what: String) -> Error {
+    Error::input(
+        &file.path,
+        None,
+        InputError::other(Some(format!("[box.{name}]")), what),
+    )
 }
 
 /// The sampled dimensions, checked against the findings file.
@@ -218,23 +227,26 @@ fn dims(file: &ProblemFile, p: &CalibrateProblem, f: &FindingsProblem) -> Result
     let mut out = Vec::new();
     for (name, b) in &p.boxes {
         if !f.specimens.iter().any(|s| &s.name == name) {
-            return Err(bad(
+            return Err(bad_box(
                 file,
-                format!("[box.{name}]: the findings file has no [[specimen]] named `{name}`"),
+                name,
+                format!("the findings file has no [[specimen]] named `{name}`"),
             ));
         }
         if b.tip_v.is_some() && b.base().planform != Planform::Rhomboid {
-            return Err(bad(
+            return Err(bad_box(
                 file,
-                format!("[box.{name}]: `tip_v` moves only a rhomboid planform's tip"),
+                name,
+                "`tip_v` moves only a rhomboid planform's tip".into(),
             ));
         }
         for (param, bounds) in b.bounds() {
             let Some([lo, hi]) = bounds else { continue };
             if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-                return Err(bad(
+                return Err(bad_box(
                     file,
-                    format!("[box.{name}] {param} = [{lo}, {hi}]: give finite bounds, lo <= hi"),
+                    name,
+                    format!("{param} = [{lo}, {hi}]: give finite bounds, lo <= hi"),
                 ));
             }
             out.push(Dim {

@@ -269,7 +269,7 @@ struct Loaded<'a> {
 }
 
 fn bad(file: &ProblemFile, what: String) -> Error {
-    Error::input(&file.path, None, InputError::Other(what))
+    Error::input(&file.path, None, InputError::other(None, what))
 }
 
 fn load_specimens<'a>(

@@ -270,8 +270,9 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<String> {
         _ => Err(Error::input(
             &lp.file.path,
             None,
-            InputError::Other(
-                "`run --json` prints the report of `kind = \"findings\"` only; this kind writes its JSON to its output folder".into(),
+            InputError::other(
+                None,
+                "`run --json` prints the report of `kind = \"findings\"` only; this kind writes its JSON to its output folder",
             ),
         )),
     }

@@ -165,7 +165,7 @@ fn slug(s: &str) -> String {
 
 impl SwapProblem {
     fn check(&self, lp: &ProblemFile) -> Result<()> {
-        let bad = |what: String| Error::input(&lp.path, None, InputError::Other(what));
+        let bad = |what: String| Error::input(&lp.path, None, InputError::other(None, what));
         if self.skeletons.is_empty() || self.inputs.is_empty() {
             return Err(bad(
                 "a swap study needs at least one [[skeleton]] and one [[inputs]]".into(),

@@ -620,3 +620,44 @@ fn envelope_problem_file_runs_and_the_shipped_one_parses() {
         raygait::studies::problem::load_problem(&shipped("problems/envelope_cownose.toml"));
     assert!(shipped_problem.is_ok(), "{:?}", shipped_problem.err());
 }
+
+#[test]
+fn envelope_and_checkpoint_faults_name_their_cell_in_fields() {
+    use raygait::error::InputError;
+    let (good, env) = small_envelope("env-fields");
+    let mut off = env.clone();
+    off.cells[2].x = 0.3;
+    let e = Envelope::parse(&off.to_json().unwrap(), &good).unwrap_err();
+    assert!(
+        matches!(e.input_error(), Some(InputError::Envelope { item: Some(i), reason })
+            if i == "cell 2" && reason.contains("not on the grid")),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("cell 2: x, y = 0.3"), "{e}");
+    // A well-formed record of a cell outside the run.
+    let fp = env.config.fingerprint();
+    let header = format!("raygait-envelope-checkpoint 1 {fp} 9 whole");
+    let sum = |s: &str| format!("{:016x}", raygait::io::fnv1a64(s.as_bytes()));
+    let mut stray = env.cells[0].clone();
+    stray.k = 11;
+    let body = serde_json::to_string(&stray).unwrap();
+    let ckpt = good.with_file_name("stray.ckpt");
+    std::fs::write(
+        &ckpt,
+        format!("{header}\t{}\n{body}\t{}\n", sum(&header), sum(&body)),
+    )
+    .unwrap();
+    let e = raygait::io::envelope::read_checkpoint(&ckpt, &fp, 9, None).unwrap_err();
+    assert!(
+        matches!(
+            e.input_error(),
+            Some(InputError::Checkpoint { cell: Some(11), .. })
+        ),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string()
+            .ends_with(":2: checkpoint: cell 11 is not part of this run"),
+        "{e}"
+    );
+}

@@ -164,7 +164,12 @@ fn malformed_deeplabcut_tracks_each_give_their_own_error() {
     );
     assert!(msg.contains(":6:"), "{msg}");
     let (e, _) = refuse("track_dlc_individuals.csv", Some(&o));
-    assert!(matches!(e, InputError::DlcIndividual(ref m) if m.contains("ray1, ray2")));
+    assert!(
+        matches!(e, InputError::DlcIndividual { asked: None, ref available }
+            if available == &["ray1", "ray2"]),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("ray1, ray2"), "{e}");
     let o2 = dlc(&[("edge1", 0.25), ("edge7", 0.5)])
         .resolve()
         .expect("options");
@@ -259,7 +264,7 @@ fn deeplabcut_four_rows_reads_the_chosen_individual_against_a_reference() {
         .expect_err("two animals, none chosen");
     assert!(matches!(
         e.input_error(),
-        Some(InputError::DlcIndividual(_))
+        Some(InputError::DlcIndividual { asked: None, .. })
     ));
     c.individual = Some("ray2".into());
     let t = parse_dlc(text, Path::new("m.csv"), &c.resolve().expect("options")).expect("valid");

@@ -396,11 +396,14 @@ pub fn analyze(samples: &[Sample], sites: &[Sites]) -> Result<Analysis> {
             return Err(Error::input(
                 &s.source,
                 None,
-                InputError::Other(format!(
-                    "species `{}` also has the sites file {}: give one sites file per species",
-                    s.species,
-                    o.source.display()
-                )),
+                InputError::other(
+                    None,
+                    format!(
+                        "species `{}` also has the sites file {}: give one sites file per species",
+                        s.species,
+                        o.source.display()
+                    ),
+                ),
             ));
         }
     }

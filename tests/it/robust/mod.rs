@@ -45,10 +45,27 @@ fn problem_pointing_to_a_missing_file_is_refused_naming_it() {
 }
 
 #[test]
+fn problem_missing_a_key_names_the_key_in_its_field() {
+    let dir = temp_dir("problem-missing-key");
+    let p = dir.join("no_gait_nc.toml");
+    std::fs::write(
+        &p,
+        "kind = \"simulate\"\nskeleton = \"x.csv\"\n\n[gait]\ntheta_max_deg = 1.45\nns = 0.2\ndelta_deg = 0.5\n",
+    )
+    .unwrap();
+    let e = load_problem(&p).expect_err("refused");
+    assert!(
+        matches!(e.input_error(), Some(InputError::Toml { key: Some(k), reason })
+            if k == "nc" && reason.contains("missing field `nc`")),
+        "{e:?}"
+    );
+}
+
+#[test]
 fn problem_of_an_unknown_kind_is_refused() {
     let (e, _) = problem_error("problem_unknown_kind.toml");
     assert!(
-        matches!(e, InputError::Toml(ref m) if m.contains("teleport")),
+        matches!(e, InputError::Toml { ref reason, .. } if reason.contains("teleport")),
         "{e:?}"
     );
 }
