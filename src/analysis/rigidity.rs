@@ -505,9 +505,32 @@ pub fn check_files(
     let fr = radials_of(&read_joint_table(flat)?, flat)?;
     let dr = radials_of(&read_joint_table(deformed)?, deformed)?;
     let mut warnings = Vec::new();
-    let chosen: Vec<u32> = match radial {
+    let chosen = chosen_radials(&fr, &dr, [flat, deformed], radial, &mut warnings)?;
+    let radials = chosen
+        .into_iter()
+        .map(|r| check_pair(r, (&fr[&r], &dr[&r]), [flat, deformed], opts, &mut warnings))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(RigidityReport {
+        align: opts.align,
+        tolerance_percent: 100.0 * opts.tolerance,
+        segment_tolerance_percent: 100.0 * opts.segment_tolerance,
+        radials,
+        warnings,
+    })
+}
+
+/// The radials to check: `radial` if given (it must be in both files), else
+/// every radial in both, with a warning naming those in only one.
+fn chosen_radials(
+    fr: &Radials,
+    dr: &Radials,
+    [flat, deformed]: [&Path; 2],
+    radial: Option<u32>,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<u32>> {
+    Ok(match radial {
         Some(r) => {
-            for (rs, file) in [(&fr, flat), (&dr, deformed)] {
+            for (rs, file) in [(fr, flat), (dr, deformed)] {
                 if !rs.contains_key(&r) {
                     return Err(Error::input(
                         file,
@@ -550,64 +573,64 @@ pub fn check_files(
             }
             common
         }
-    };
-    let mut radials = Vec::new();
-    for r in chosen {
-        let (f, d) = (&fr[&r], &dr[&r]);
-        if f.len() != d.len() {
-            return Err(Error::input(
-                deformed,
-                d.last().map(|j| j.line),
-                InputError::RadialMismatch {
-                    radial: r,
-                    what: format!(
-                        "{} joints here but {} in {}: digitize the same joints in both scans",
-                        d.len(),
-                        f.len(),
-                        flat.display()
-                    ),
-                },
-            ));
-        }
-        let fp: Vec<Point3<f64>> = f.iter().map(|j| j.position).collect();
-        let dp: Vec<Point3<f64>> = d.iter().map(|j| j.position).collect();
-        let rep = check_radial(r, &fp, &dp, opts).map_err(|fault| match fault {
-            PairFault::ZeroSegment(s) => Error::input(
-                flat,
-                Some(f[s].line),
-                InputError::ZeroSegment {
-                    radial: r,
-                    segment: s as u32,
-                    a: s as u32 - 1,
-                    b: s as u32,
-                },
-            ),
-            // Both tables were parsed finite and their lengths compared above.
-            other => Error::input(
-                deformed,
-                None,
-                InputError::RadialMismatch {
-                    radial: r,
-                    what: format!("{other:?}"),
-                },
-            ),
-        })?;
-        if rep.flat_max_dz_mm > 0.02 * rep.radial_length_mm {
-            warnings.push(format!(
-                "radial {r}: the flat scan is not flat (|z - z_root| up to {:.2} mm, {:.1}% of the radial): the model takes its projection on the xy-plane as the rest pose",
-                rep.flat_max_dz_mm,
-                100.0 * rep.flat_max_dz_mm / rep.radial_length_mm
-            ));
-        }
-        radials.push(rep);
-    }
-    Ok(RigidityReport {
-        align: opts.align,
-        tolerance_percent: 100.0 * opts.tolerance,
-        segment_tolerance_percent: 100.0 * opts.segment_tolerance,
-        radials,
-        warnings,
     })
+}
+
+/// Checks radial `r` given as its joints in the flat and the deformed scan;
+/// warns when the flat scan is not flat.
+fn check_pair(
+    r: u32,
+    (f, d): (&[JointRow], &[JointRow]),
+    [flat, deformed]: [&Path; 2],
+    opts: &RigidityOptions,
+    warnings: &mut Vec<String>,
+) -> Result<RadialReport> {
+    if f.len() != d.len() {
+        return Err(Error::input(
+            deformed,
+            d.last().map(|j| j.line),
+            InputError::RadialMismatch {
+                radial: r,
+                what: format!(
+                    "{} joints here but {} in {}: digitize the same joints in both scans",
+                    d.len(),
+                    f.len(),
+                    flat.display()
+                ),
+            },
+        ));
+    }
+    let fp: Vec<Point3<f64>> = f.iter().map(|j| j.position).collect();
+    let dp: Vec<Point3<f64>> = d.iter().map(|j| j.position).collect();
+    let rep = check_radial(r, &fp, &dp, opts).map_err(|fault| match fault {
+        PairFault::ZeroSegment(s) => Error::input(
+            flat,
+            Some(f[s].line),
+            InputError::ZeroSegment {
+                radial: r,
+                segment: s as u32,
+                a: s as u32 - 1,
+                b: s as u32,
+            },
+        ),
+        // Both tables were parsed finite and their lengths compared above.
+        other => Error::input(
+            deformed,
+            None,
+            InputError::RadialMismatch {
+                radial: r,
+                what: format!("{other:?}"),
+            },
+        ),
+    })?;
+    if rep.flat_max_dz_mm > 0.02 * rep.radial_length_mm {
+        warnings.push(format!(
+            "radial {r}: the flat scan is not flat (|z - z_root| up to {:.2} mm, {:.1}% of the radial): the model takes its projection on the xy-plane as the rest pose",
+            rep.flat_max_dz_mm,
+            100.0 * rep.flat_max_dz_mm / rep.radial_length_mm
+        ));
+    }
+    Ok(rep)
 }
 
 impl RigidityReport {

@@ -7,8 +7,9 @@ use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 use raygait::io::track::read_track;
 use raygait::io::write_atomic;
+use raygait::model::skeleton::Skeleton;
 use raygait::model::track::{DlcConfig, Track, Vertical};
-use raygait::synth::track::{synth_track, DlcSynth, TrackSynth, DEFAULT_STATIONS};
+use raygait::synth::track::{synth_track, DlcSynth, SynthTrack, TrackSynth, DEFAULT_STATIONS};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -227,6 +228,33 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
         seed: a.seed,
     };
     let track = synth_track(&skel, &p)?;
+    let command = synth_command(&a, &stations);
+    let mut header = synth_header(&a, &skel, &track, &stations);
+    let text = match a.format {
+        Format::Tidy => {
+            header.push(format!("Remake byte for byte with: {command}"));
+            track.tidy_csv(&header)
+        }
+        Format::Dlc => synth_dlc(&a, &skel, &track, header, &command)?,
+    };
+    match &a.out_file {
+        Some(o) => {
+            write_atomic(o, text.as_bytes())?;
+            eprintln!(
+                "wrote {}: {} stations x {} frames, noise SD {:.4} mm",
+                super::normalized(o).display(),
+                stations.len(),
+                a.frames,
+                track.noise_sd_mm
+            );
+        }
+        None => print!("{text}"),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The command that remakes the synthetic track byte for byte.
+fn synth_command(a: &SynthArgs, stations: &[f64]) -> String {
     let mut command = format!(
         "raygait track synth --skeleton {} --theta-max {} --nc {} --ns {} --delta {} --phase {} --period {} --stations {} --frames {} --cycles {} --noise {} --seed {}",
         a.input.skeleton.display(),
@@ -236,7 +264,7 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
         a.gait.delta,
         a.gait.phase,
         a.period,
-        list(&stations),
+        list(stations),
         a.frames,
         a.cycles,
         a.noise,
@@ -257,7 +285,18 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
     if let Some(o) = &a.out_file {
         command.push_str(&format!(" --out-file {}", o.display()));
     }
-    let mut header = vec![
+    command
+}
+
+/// The header lines every synthetic track starts with: what made it, from
+/// which skeleton and gait, and its noise.
+fn synth_header(
+    a: &SynthArgs,
+    skel: &Skeleton,
+    track: &SynthTrack,
+    stations: &[f64],
+) -> Vec<String> {
+    vec![
         "SYNTHETIC fin-edge track: made by raygait from the kinematic model of Russo et al. (2015), not from video.".to_string(),
         format!(
             "skeleton {} (R = {}, S = {}, chord {:.1} mm); gait theta_max {} deg, Nc {}, Ns {}, delta {} deg, phase {} cycles; period {} s",
@@ -277,65 +316,54 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
             a.frames,
             a.cycles,
             track.fps,
-            list(&stations)
+            list(stations)
         ),
         format!(
             "noise: Gaussian, SD = {} x the clean peak-to-peak displacement = {:.4} mm; seed {} (SplitMix64 + Box-Muller, --seed)",
             a.noise, track.noise_sd_mm, a.seed
         ),
-    ];
-    let text = match a.format {
-        Format::Tidy => {
-            header.push(format!("Remake byte for byte with: {command}"));
-            track.tidy_csv(&header)
-        }
-        Format::Dlc => {
-            header.push(format!(
-                "DeepLabCut layout: body parts edge1..edge{} at the stations in order; x chord-wise, y = {} - z * {} px (image y down: z up = -y); likelihood 0.95..1, and for a fraction {} of samples 0.01..0.3 with the position off by up to 100 px",
-                stations.len(),
-                a.zero_px,
-                a.px_per_mm,
-                a.dropout
-            ));
-            header.push(
-                "Lines starting with # are a raygait extension: DeepLabCut itself writes none (pandas: comment=\"#\")".into(),
-            );
-            header.push(format!("Remake byte for byte with: {command}"));
-            let d = DlcSynth {
-                px_per_mm: a.px_per_mm,
-                zero_px: a.zero_px,
-                dropout: a.dropout,
-                seed: a.seed.wrapping_add(1),
-            };
-            let (csv, config) = track.dlc_csv(&header, skel.chord(), &d);
-            let side = a
-                .dlc_config_out
-                .as_ref()
-                .context("--format dlc needs --dlc-config-out FILE")?;
-            let name = a
-                .out_file
-                .as_ref()
-                .map_or_else(|| "the track".to_string(), |o| o.display().to_string());
-            let toml = config.to_toml(&[
-                format!("SYNTHETIC: DeepLabCut options that read {name} (raygait track synth)."),
-                format!("Remake byte for byte with: {command}"),
-            ])?;
-            write_atomic(side, toml.as_bytes())?;
-            csv
-        }
+    ]
+}
+
+/// The track in DeepLabCut's layout; writes its sidecar of DeepLabCut
+/// options to `--dlc-config-out`.
+fn synth_dlc(
+    a: &SynthArgs,
+    skel: &Skeleton,
+    track: &SynthTrack,
+    mut header: Vec<String>,
+    command: &str,
+) -> anyhow::Result<String> {
+    header.push(format!(
+        "DeepLabCut layout: body parts edge1..edge{} at the stations in order; x chord-wise, y = {} - z * {} px (image y down: z up = -y); likelihood 0.95..1, and for a fraction {} of samples 0.01..0.3 with the position off by up to 100 px",
+        track.stations.len(),
+        a.zero_px,
+        a.px_per_mm,
+        a.dropout
+    ));
+    header.push(
+        "Lines starting with # are a raygait extension: DeepLabCut itself writes none (pandas: comment=\"#\")".into(),
+    );
+    header.push(format!("Remake byte for byte with: {command}"));
+    let d = DlcSynth {
+        px_per_mm: a.px_per_mm,
+        zero_px: a.zero_px,
+        dropout: a.dropout,
+        seed: a.seed.wrapping_add(1),
     };
-    match &a.out_file {
-        Some(o) => {
-            write_atomic(o, text.as_bytes())?;
-            eprintln!(
-                "wrote {}: {} stations x {} frames, noise SD {:.4} mm",
-                super::normalized(o).display(),
-                stations.len(),
-                a.frames,
-                track.noise_sd_mm
-            );
-        }
-        None => print!("{text}"),
-    }
-    Ok(ExitCode::SUCCESS)
+    let (csv, config) = track.dlc_csv(&header, skel.chord(), &d);
+    let side = a
+        .dlc_config_out
+        .as_ref()
+        .context("--format dlc needs --dlc-config-out FILE")?;
+    let name = a
+        .out_file
+        .as_ref()
+        .map_or_else(|| "the track".to_string(), |o| o.display().to_string());
+    let toml = config.to_toml(&[
+        format!("SYNTHETIC: DeepLabCut options that read {name} (raygait track synth)."),
+        format!("Remake byte for byte with: {command}"),
+    ])?;
+    write_atomic(side, toml.as_bytes())?;
+    Ok(csv)
 }

@@ -196,3 +196,33 @@ fn the_layer_check_sees_an_upward_import() {
     ]));
     assert!(!deps.iter().any(|d| d[0] == "cli"), "comments are not code");
 }
+
+/// Every Rust file under `dir`, with its line count.
+fn line_counts(dir: &Path, out: &mut Vec<(String, usize)>) {
+    for e in std::fs::read_dir(dir).expect("folder readable") {
+        let p = e.expect("entry").path();
+        if p.is_dir() {
+            line_counts(&p, out);
+        } else if p.extension().is_some_and(|e| e == "rs") {
+            let text = std::fs::read_to_string(&p).expect("utf-8 source");
+            out.push((p.display().to_string(), text.lines().count()));
+        }
+    }
+}
+
+#[test]
+fn no_library_or_binding_file_is_over_800_lines() {
+    let mut files = Vec::new();
+    line_counts(&root().join("src"), &mut files);
+    line_counts(&root().join("python/src"), &mut files);
+    assert!(
+        files.iter().any(|(p, _)| p.ends_with("src/lib.rs"))
+            && files.iter().any(|(p, _)| p.ends_with("python/src/lib.rs")),
+        "the walk missed the crates: {files:?}"
+    );
+    let long: Vec<_> = files.iter().filter(|(_, n)| *n > 800).collect();
+    assert!(
+        long.is_empty(),
+        "files over 800 lines (split them by what they do): {long:?}"
+    );
+}

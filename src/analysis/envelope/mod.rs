@@ -33,8 +33,8 @@ pub use query::{Demand, ForwardAnswer, InverseAnswer, Stretch};
 
 use crate::analysis::hydro::FlowConditions;
 use crate::analysis::maxamp::{
-    best_on_interval, largest_theta, Goal, LinkRef, MaxAmpSettings, Model, Objective, Param,
-    SpaceSpec, Status, Target, ThetaLimit,
+    best_on_interval, largest_theta, GaitSpace, Goal, LinkRef, MaxAmpSettings, Model, Objective,
+    Param, SpaceSpec, Status, Target, ThetaLimit,
 };
 use crate::error::{Error, Result};
 use crate::model::gait::{GaitDeg, ATLANTIC_TABLE1, COWNOSE_TABLE1};
@@ -292,7 +292,7 @@ pub struct Study {
     pub limits: Limits,
     /// Warnings from reading the skeleton.
     pub warnings: Vec<String>,
-    space: crate::analysis::maxamp::GaitSpace,
+    space: GaitSpace,
     settings: MaxAmpSettings,
 }
 
@@ -324,6 +324,105 @@ fn marks_for(species: Option<&str>, text: &str) -> Result<Vec<String>> {
     }
 }
 
+/// The two swept axes of `setup`, checked: a grid of a size the limits
+/// allow, over two different inputs.
+fn grid_axes(setup: &EnvelopeSetup) -> Result<(Axis, Axis)> {
+    let x = Axis::parse(&setup.x, "x")?;
+    let y = Axis::parse(&setup.y, "y")?;
+    crate::model::limits::check_count(
+        "grid cells (x N times y N)",
+        x.n * y.n,
+        crate::model::limits::MAX_GRID_CELLS,
+    )?;
+    if x.param == y.param {
+        return Err(Error::setting(
+            "y",
+            format!(
+                "both axes are {}: sweep two different inputs",
+                x.param.name()
+            ),
+        ));
+    }
+    Ok((x, y))
+}
+
+/// The gait space every cell searches (theta_max only, between its
+/// bounds) and the inputs held fixed, in report units by name. Refuses a
+/// fixed or bounded input that the axes or theta_max's search already set.
+fn theta_space(
+    setup: &EnvelopeSetup,
+    x: &Axis,
+    y: &Axis,
+) -> Result<(GaitSpace, BTreeMap<String, f64>)> {
+    for name in setup.bounds.keys() {
+        if name != "theta_max" {
+            return Err(Error::setting(
+                "bounds",
+                format!(
+                    "`{name}`: only theta_max has bounds in an envelope (the axes set the rest)"
+                ),
+            ));
+        }
+    }
+    for axis in [x, y] {
+        if setup.fix.contains_key(axis.param.name()) {
+            return Err(Error::setting(
+                "fix",
+                format!("`{}` is an axis: do not also fix it", axis.param.name()),
+            ));
+        }
+        if axis.param == Param::Delta && setup.delta_ratio.is_some() {
+            return Err(Error::setting(
+                "delta_ratio",
+                "delta is an axis: do not also tie it to theta_max",
+            ));
+        }
+    }
+    if setup.fix.contains_key("theta_max") {
+        return Err(Error::setting(
+            "fix",
+            "theta_max is what each cell solves for: it cannot be fixed",
+        ));
+    }
+    let spec = SpaceSpec {
+        fix: setup.fix.clone(),
+        bounds: setup.bounds.clone(),
+        free: Vec::new(),
+        delta_ratio: setup.delta_ratio,
+    };
+    let mut space = spec.space()?;
+    let t = Param::ThetaMax.index();
+    // Only theta_max is searched; an input neither an axis nor fixed
+    // is at its value (0), as `fixed` records it, not at a bound.
+    space.free = std::array::from_fn(|i| i == t);
+    let mut fixed = BTreeMap::new();
+    for p in [Param::Nc, Param::Ns, Param::Delta] {
+        let axis = p == x.param || p == y.param;
+        let tied = p == Param::Delta && setup.delta_ratio.is_some();
+        if !(axis || tied) {
+            fixed.insert(p.name().to_string(), p.to_user(space.value[p.index()]));
+        }
+    }
+    fixed.insert("phase".into(), space.phase);
+    Ok((space, fixed))
+}
+
+/// The theta_max (degrees) of the amplitude contour the figure draws: the
+/// setup's, checked, or the Table 1 theta_max of the first marked species.
+fn contour_theta_max_deg(setup: &EnvelopeSetup, marks: &[String]) -> Result<f64> {
+    match setup.contour_theta_max_deg {
+        Some(c) if c.is_finite() && c > 0.0 => Ok(c),
+        Some(c) => Err(Error::setting(
+            "contour_theta_max_deg",
+            format!("{c} must be a positive number of degrees"),
+        )),
+        // With no species marked, the contour stays at the cownose
+        // Table 1 theta_max, as it was for such files before.
+        None => Ok(table1(marks.first().map_or("cownose", String::as_str))
+            .map_or(1.0, |g| g.theta_max_deg)),
+    }
+}
+
 impl Study {
     /// The study of `setup` on a skeleton and regions already loaded (the
     /// setup's paths are only recorded); `checksums` are the FNV-1a 64 of
@@ -336,70 +435,9 @@ impl Study {
         checksums: [u64; 2],
     ) -> Result<Study> {
         let limits = Limits::new(&skel, &set, setup.level)?;
-        let x = Axis::parse(&setup.x, "x")?;
-        let y = Axis::parse(&setup.y, "y")?;
-        crate::model::limits::check_count(
-            "grid cells (x N times y N)",
-            x.n * y.n,
-            crate::model::limits::MAX_GRID_CELLS,
-        )?;
-        if x.param == y.param {
-            return Err(Error::setting(
-                "y",
-                format!(
-                    "both axes are {}: sweep two different inputs",
-                    x.param.name()
-                ),
-            ));
-        }
-        for name in setup.bounds.keys() {
-            if name != "theta_max" {
-                return Err(Error::setting(
-                    "bounds",
-                    format!("`{name}`: only theta_max has bounds in an envelope (the axes set the rest)"),
-                ));
-            }
-        }
-        for axis in [&x, &y] {
-            if setup.fix.contains_key(axis.param.name()) {
-                return Err(Error::setting(
-                    "fix",
-                    format!("`{}` is an axis: do not also fix it", axis.param.name()),
-                ));
-            }
-            if axis.param == Param::Delta && setup.delta_ratio.is_some() {
-                return Err(Error::setting(
-                    "delta_ratio",
-                    "delta is an axis: do not also tie it to theta_max",
-                ));
-            }
-        }
-        if setup.fix.contains_key("theta_max") {
-            return Err(Error::setting(
-                "fix",
-                "theta_max is what each cell solves for: it cannot be fixed",
-            ));
-        }
-        let spec = SpaceSpec {
-            fix: setup.fix.clone(),
-            bounds: setup.bounds.clone(),
-            free: Vec::new(),
-            delta_ratio: setup.delta_ratio,
-        };
-        let mut space = spec.space()?;
+        let (x, y) = grid_axes(setup)?;
+        let (space, fixed) = theta_space(setup, &x, &y)?;
         let t = Param::ThetaMax.index();
-        // Only theta_max is searched; an input neither an axis nor fixed
-        // is at its value (0), as `fixed` records it, not at a bound.
-        space.free = std::array::from_fn(|i| i == t);
-        let mut fixed = BTreeMap::new();
-        for p in [Param::Nc, Param::Ns, Param::Delta] {
-            let axis = p == x.param || p == y.param;
-            let tied = p == Param::Delta && setup.delta_ratio.is_some();
-            if !(axis || tied) {
-                fixed.insert(p.name().to_string(), p.to_user(space.value[p.index()]));
-            }
-        }
-        fixed.insert("phase".into(), space.phase);
         let settings = MaxAmpSettings {
             steps: setup.steps,
             scan_step_deg: setup.scan_step_deg,
@@ -408,19 +446,7 @@ impl Study {
         };
         settings.validate()?;
         let marks = marks_for(setup.species.as_deref(), &set.species)?;
-        let contour = match setup.contour_theta_max_deg {
-            Some(c) if c.is_finite() && c > 0.0 => c,
-            Some(c) => {
-                return Err(Error::setting(
-                    "contour_theta_max_deg",
-                    format!("{c} must be a positive number of degrees"),
-                ))
-            }
-            // With no species marked, the contour stays at the cownose
-            // Table 1 theta_max, as it was for such files before.
-            None => table1(marks.first().map_or("cownose", String::as_str))
-                .map_or(1.0, |g| g.theta_max_deg),
-        };
+        let contour = contour_theta_max_deg(setup, &marks)?;
         let config = EnvelopeConfig {
             skeleton: setup.skeleton.display().to_string(),
             skeleton_checksum: format!("{:016x}", checksums[0]),
@@ -476,7 +502,7 @@ impl Study {
 
     /// The space of one cell: theta_max free within its bounds, the axes'
     /// inputs at cell `k`'s values and the rest fixed (library units).
-    pub fn cell_space(&self, k: usize) -> crate::analysis::maxamp::GaitSpace {
+    pub fn cell_space(&self, k: usize) -> GaitSpace {
         let c = &self.config;
         let (i, j) = c.ij(k);
         let mut space = self.space;

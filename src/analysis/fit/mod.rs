@@ -403,16 +403,7 @@ pub fn fit_track_with(
     )?;
     // Whether the model explains the data is a question for the fit that
     // ignores the limits: the limits may keep the other one far from it.
-    let period_bounds = spec
-        .free
-        .contains(&5)
-        .then(|| [spec.lower[5], spec.upper[5]]);
-    if unc_sol.solution.status == FitStatus::Converged {
-        if let Some(why) = quality::unexplained(track, &unc_sol.solution, period_bounds) {
-            unc_warnings.push(why);
-            unc_sol.solution.status = FitStatus::PoorFit;
-        }
-    }
+    judge_quality(track, spec, &mut unc_sol.solution, &mut unc_warnings);
     let (chosen_x, status, iterations) = match constraint {
         Some(c) if unc_sol.solution.feasible == Some(false) => {
             let mut strain = StrainModel::new(skel, c.limits, settings.strain_samples)?;
@@ -480,6 +471,21 @@ pub fn fit_track_with(
         uncertainty,
         report,
     })
+}
+
+/// Marks a converged fit whose model does not explain the track as a poor
+/// fit, saying why in `warnings`.
+fn judge_quality(track: &Track, spec: &RunSpec, fit: &mut FitSolution, warnings: &mut Vec<String>) {
+    let period_bounds = spec
+        .free
+        .contains(&5)
+        .then(|| [spec.lower[5], spec.upper[5]]);
+    if fit.status == FitStatus::Converged {
+        if let Some(why) = quality::unexplained(track, fit, period_bounds) {
+            warnings.push(why);
+            fit.status = FitStatus::PoorFit;
+        }
+    }
 }
 
 /// The probability that the gait of `uncertainty` holds under the regions

@@ -43,21 +43,7 @@ fn statistics(model: &TrackModel, spec: &RunSpec, x: &[f64; NX], r: &[f64], jac:
         .map(|i| model.weight[i] * spec.loss.rho(r[i] * r[i] / c2).1)
         .collect();
     let wsum: f64 = omega.iter().sum();
-    // Data RMS variation about each station's mean (weighted).
-    let m = model.stations.fractions().len();
-    let (mut sw, mut swd) = (vec![0.0; m], vec![0.0; m]);
-    for i in 0..n {
-        sw[model.station[i]] += omega[i];
-        swd[model.station[i]] += omega[i] * model.data[i];
-    }
-    let spread = (0..n)
-        .map(|i| {
-            let s = model.station[i];
-            omega[i] * (model.data[i] - swd[s] / sw[s].max(f64::MIN_POSITIVE)).powi(2)
-        })
-        .sum::<f64>()
-        / wsum.max(f64::MIN_POSITIVE);
-    let spread = spread.sqrt();
+    let spread = weighted_spread(model, &omega, wsum);
     let mut active: Vec<usize> = spec.free.clone();
     let mut unidentified = Vec::new();
     let p_all = active.len();
@@ -75,58 +61,7 @@ fn statistics(model: &TrackModel, spec: &RunSpec, x: &[f64; NX], r: &[f64], jac:
         cov: [[0.0; NX]; NX],
     };
     let scale = |j: usize| spec.scale[j];
-    let inv = loop {
-        if active.is_empty() {
-            break None;
-        }
-        let p = active.len();
-        let js = faer::Mat::<f64>::from_fn(n, p, |i, a| {
-            omega[i].sqrt() * jac[i * NX + active[a]] * scale(active[a])
-        });
-        let Ok(svd) = js.thin_svd() else {
-            // The SVD did not converge: no interval can be trusted.
-            unidentified.extend(active.iter().copied());
-            break None;
-        };
-        let sv: Vec<f64> = (0..p).map(|k| svd.S().column_vector()[k]).collect();
-        let v = svd.V();
-        let smax = sv.iter().copied().fold(0.0, f64::max);
-        // Singular values of the column-scaled Jacobian this far below the
-        // largest mean variances beyond 1e16 times the best-determined one.
-        let tol = smax * 1e-8;
-        let small: Vec<usize> = (0..p).filter(|&k| sv[k] <= tol).collect();
-        if small.is_empty() || smax == 0.0 {
-            if smax == 0.0 {
-                unidentified.extend(active.iter().copied());
-                break None;
-            }
-            let mut inv = vec![vec![0.0; p]; p];
-            for a in 0..p {
-                for b in 0..p {
-                    inv[a][b] = (0..p)
-                        .map(|k| v[(a, k)] * v[(b, k)] / (sv[k] * sv[k]))
-                        .sum();
-                }
-            }
-            break Some(inv);
-        }
-        let mut drop = Vec::new();
-        for &k in &small {
-            let (big, _) = (0..p).fold((0, 0.0), |(bi, bv), a| {
-                if v[(a, k)].abs() > bv {
-                    (a, v[(a, k)].abs())
-                } else {
-                    (bi, bv)
-                }
-            });
-            drop.extend((0..p).filter(|&a| v[(a, k)].abs() > 0.05 || a == big));
-        }
-        drop.sort_unstable();
-        drop.dedup();
-        for &a in drop.iter().rev() {
-            unidentified.push(active.remove(a));
-        }
-    };
+    let inv = identified_inverse(&omega, jac, &spec.scale, &mut active, &mut unidentified);
     unidentified.sort_unstable();
     stats.unidentified = unidentified;
     let Some(inv) = inv else {
@@ -162,6 +97,92 @@ fn statistics(model: &TrackModel, spec: &RunSpec, x: &[f64; NX], r: &[f64], jac:
         })
         .collect();
     stats
+}
+
+/// The data's weighted RMS variation about each station's weighted mean
+/// (mm): what a parameter's effect is compared with in its sensitivity.
+fn weighted_spread(model: &TrackModel, omega: &[f64], wsum: f64) -> f64 {
+    let n = model.len();
+    let m = model.stations.fractions().len();
+    let (mut sw, mut swd) = (vec![0.0; m], vec![0.0; m]);
+    for i in 0..n {
+        sw[model.station[i]] += omega[i];
+        swd[model.station[i]] += omega[i] * model.data[i];
+    }
+    let spread = (0..n)
+        .map(|i| {
+            let s = model.station[i];
+            omega[i] * (model.data[i] - swd[s] / sw[s].max(f64::MIN_POSITIVE)).powi(2)
+        })
+        .sum::<f64>()
+        / wsum.max(f64::MIN_POSITIVE);
+    spread.sqrt()
+}
+
+/// The inverse of J^T W J in the column-scaled unknowns `active`, after
+/// dropping into `unidentified` every unknown the data cannot tell apart
+/// from the others (a singular value below 1e-8 of the largest). None when
+/// no unknown is left or the SVD fails.
+fn identified_inverse(
+    omega: &[f64],
+    jac: &[f64],
+    scale: &[f64; NX],
+    active: &mut Vec<usize>,
+    unidentified: &mut Vec<usize>,
+) -> Option<Vec<Vec<f64>>> {
+    let n = omega.len();
+    loop {
+        if active.is_empty() {
+            return None;
+        }
+        let p = active.len();
+        let js = faer::Mat::<f64>::from_fn(n, p, |i, a| {
+            omega[i].sqrt() * jac[i * NX + active[a]] * scale[active[a]]
+        });
+        let Ok(svd) = js.thin_svd() else {
+            // The SVD did not converge: no interval can be trusted.
+            unidentified.extend(active.iter().copied());
+            return None;
+        };
+        let sv: Vec<f64> = (0..p).map(|k| svd.S().column_vector()[k]).collect();
+        let v = svd.V();
+        let smax = sv.iter().copied().fold(0.0, f64::max);
+        // Singular values of the column-scaled Jacobian this far below the
+        // largest mean variances beyond 1e16 times the best-determined one.
+        let tol = smax * 1e-8;
+        let small: Vec<usize> = (0..p).filter(|&k| sv[k] <= tol).collect();
+        if small.is_empty() || smax == 0.0 {
+            if smax == 0.0 {
+                unidentified.extend(active.iter().copied());
+                return None;
+            }
+            let mut inv = vec![vec![0.0; p]; p];
+            for a in 0..p {
+                for b in 0..p {
+                    inv[a][b] = (0..p)
+                        .map(|k| v[(a, k)] * v[(b, k)] / (sv[k] * sv[k]))
+                        .sum();
+                }
+            }
+            return Some(inv);
+        }
+        let mut drop = Vec::new();
+        for &k in &small {
+            let (big, _) = (0..p).fold((0, 0.0), |(bi, bv), a| {
+                if v[(a, k)].abs() > bv {
+                    (a, v[(a, k)].abs())
+                } else {
+                    (bi, bv)
+                }
+            });
+            drop.extend((0..p).filter(|&a| v[(a, k)].abs() > 0.05 || a == big));
+        }
+        drop.sort_unstable();
+        drop.dedup();
+        for &a in drop.iter().rev() {
+            unidentified.push(active.remove(a));
+        }
+    }
 }
 
 /// Everything a solution needs besides its unknowns.
