@@ -318,7 +318,7 @@ pub struct CoverageReport {
 }
 
 fn bad(file: &ProblemFile, what: String) -> Error {
-    Error::input(&file.path, None, InputError::Other(what))
+    Error::input(&file.path, None, InputError::other(None, what))
 }
 
 /// Refuses settings the study cannot run.
