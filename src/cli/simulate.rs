@@ -64,8 +64,9 @@ pub struct SimulateArgs {
     /// Draw the planform strain map to BASE.svg and BASE.png.
     #[arg(long, alias = "strain-map", value_name = "BASE")]
     plot: Option<PathBuf>,
-    /// What colours the strain map: peak strain, or its share of the
-    /// regional limit (needs --regions).
+    /// What colours the strain map: peak strain, its share of the regional
+    /// limit, or the probability that it exceeds its region's
+    /// Normal(mean, SD) failure strain (both need --regions).
     #[arg(long, value_enum, default_value_t = ColorArg::Strain)]
     color_by: ColorArg,
     /// Draw the fin deformed at phases 0, 1/3 and 2/3 of the cycle to
@@ -84,6 +85,9 @@ pub enum ColorArg {
     Strain,
     /// Peak strain / regional limit.
     Share,
+    /// Probability the link fails: Phi((peak - mean) / SD) of its region,
+    /// the gait exact.
+    FailureProbability,
 }
 
 impl From<ColorArg> for ColorBy {
@@ -91,6 +95,7 @@ impl From<ColorArg> for ColorBy {
         match c {
             ColorArg::Strain => ColorBy::Strain,
             ColorArg::Share => ColorBy::Share,
+            ColorArg::FailureProbability => ColorBy::FailureProbability,
         }
     }
 }
@@ -118,6 +123,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<ExitCode> {
     let color_by = ColorBy::from(a.color_by);
     if color_by == ColorBy::Share && a.regions.is_none() {
         anyhow::bail!("--color-by share colours by strain / regional limit: give --regions FILE");
+    }
+    if color_by == ColorBy::FailureProbability && a.regions.is_none() {
+        anyhow::bail!(
+            "--color-by failure-probability needs each region's failure strain: give --regions FILE"
+        );
     }
     let opts = EvalOptions {
         derivatives: false,

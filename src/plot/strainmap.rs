@@ -3,18 +3,20 @@
 //! It follows Russo et al. (2015, figure 10(b), (d)): the flat
 //! planform seen from above, each cross-brace link drawn as the quadrilateral
 //! it stands for (rest joints (r,s-1), (r,s), (r+1,s), (r+1,s-1); see
-//! `skeleton.rs`) and filled by its peak strain over the cycle (eq. 7), or by
-//! that strain as a share of its regional limit. Region polygons are mapped
+//! `skeleton.rs`) and filled by its peak strain over the cycle (eq. 7), by
+//! that strain as a share of its regional limit, or by the probability that
+//! it exceeds its region's failure strain ~ Normal(mean, SD) (figure 9),
+//! Phi((peak - mean) / SD) for the gait taken as exact. Region polygons are mapped
 //! back from (u, v) to millimetres (x = u*span, y = y_min + v*chord) and
 //! outlined; links over their limit get a red outline. Both axes share one
 //! scale, so the planform keeps its shape: x span-wise from the body
 //! midline (mm), y chord-wise (mm) with the leading edge up. A colour bar
-//! beside it gives the scale: peak strain (%) or strain / limit (1 = at the
-//! limit, marked red).
+//! beside it gives the scale: peak strain (%), strain / limit (1 = at the
+//! limit, marked red) or the probability (0 to 1).
 
 use crate::error::{Error, Result};
 use crate::model::kinematics::Workspace;
-use crate::model::regions::{link_uv, Limits, RegionSet};
+use crate::model::regions::{failure_probability, link_uv, Limits, RegionSet};
 use crate::model::skeleton::Skeleton;
 use crate::plot::kit::{
     de, draw_lines, fill_quads, flip, headed, link_quads, planform, radial_lines, region_outline,
@@ -35,6 +37,11 @@ pub enum ColorBy {
     Strain,
     /// Peak strain divided by the link's regional limit (needs regions).
     Share,
+    /// The probability that the link's peak strain exceeds its region's
+    /// failure strain ~ Normal(mean, SD), the gait taken as exact:
+    /// Phi((peak - mean) / SD) (needs regions).
+    #[serde(rename = "failure-probability")]
+    FailureProbability,
 }
 
 impl std::str::FromStr for ColorBy {
@@ -43,9 +50,10 @@ impl std::str::FromStr for ColorBy {
         match s {
             "strain" => Ok(ColorBy::Strain),
             "share" => Ok(ColorBy::Share),
+            "failure-probability" => Ok(ColorBy::FailureProbability),
             _ => Err(Error::setting(
                 "color-by",
-                format!("`{s}`: use `strain` or `share`"),
+                format!("`{s}`: use `strain`, `share` or `failure-probability`"),
             )),
         }
     }
@@ -81,7 +89,8 @@ pub struct StrainMap {
     subtitle: String,
     quads: Vec<[(f64, f64); 4]>,
     radials: Vec<Vec<(f64, f64)>>,
-    /// Per link: percent strain or share, as `color_by` says.
+    /// Per link: percent strain, share or failure probability, as
+    /// `color_by` says.
     values: Vec<f64>,
     over: Vec<bool>,
     regions: Vec<RegionDrawing>,
@@ -119,9 +128,21 @@ impl StrainMap {
                 (ColorBy::Share, Some((_, lim))) => {
                     peak.iter().zip(&lim.link).map(|(e, m)| e / m).collect()
                 }
+                (ColorBy::FailureProbability, Some((set, lim))) => peak
+                    .iter()
+                    .zip(&lim.region_of)
+                    .map(|(&e, &r)| {
+                        let reg = &set.regions[r];
+                        failure_probability(e, reg.mean, reg.sd)
+                    })
+                    .collect(),
                 (ColorBy::Share, None) => return Err(Error::setting(
                     "color-by",
                     "`share` colours by strain / regional limit: give a region file (--regions)",
+                )),
+                (ColorBy::FailureProbability, None) => return Err(Error::setting(
+                    "color-by",
+                    "`failure-probability` needs each region's failure strain: give a region file (--regions)",
                 )),
             };
         let over: Vec<bool> = match regions {
@@ -144,6 +165,7 @@ impl StrainMap {
                 (lo, if hi > lo { hi } else { lo + 1.0 })
             }
             ColorBy::Share => (lo.min(0.0), hi.clamp(1.0, SHARE_SCALE_CAP)),
+            ColorBy::FailureProbability => (0.0, 1.0),
         };
         let (mut x_lo, mut x_hi, mut y_lo, mut y_hi) = (
             f64::INFINITY,
@@ -167,6 +189,9 @@ impl StrainMap {
         let what = match color_by {
             ColorBy::Strain => "peak strain over the cycle",
             ColorBy::Share => "peak strain / regional limit",
+            ColorBy::FailureProbability => {
+                "probability each link fails, Phi((peak strain - mean) / SD) of its region, the gait exact"
+            }
         };
         let subtitle = match regions {
             Some((_, lim)) => format!(
@@ -201,6 +226,12 @@ impl StrainMap {
     /// What colours the links.
     pub fn color_by(&self) -> ColorBy {
         self.color_by
+    }
+
+    /// The colour value of each link (order of `Skeleton::links`): percent
+    /// strain, share of the limit or failure probability.
+    pub fn values(&self) -> &[f64] {
+        &self.values
     }
 
     /// The map with the colour scale `scale` (low < high, both finite), as
@@ -249,6 +280,7 @@ impl StrainMap {
         match self.color_by {
             ColorBy::Strain => "peak strain (%)",
             ColorBy::Share => "peak strain / limit (1 = at the limit)",
+            ColorBy::FailureProbability => "P(link fails), 0 to 1",
         }
     }
 
@@ -343,7 +375,7 @@ impl Figure for StrainMap {
             ColorBy::Share if v >= SHARE_SCALE_CAP - 1e-9 && hi >= SHARE_SCALE_CAP => {
                 format!(">={v:.1}")
             }
-            ColorBy::Share => format!("{v:.2}"),
+            ColorBy::Share | ColorBy::FailureProbability => format!("{v:.2}"),
         };
         ColorBar {
             range: self.scale,

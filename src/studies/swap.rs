@@ -431,6 +431,8 @@ pub fn scale_maps(
             let one = match m.color_by() {
                 ColorBy::Strain => strain,
                 ColorBy::Share => share,
+                // Always 0 to 1: nothing to share.
+                ColorBy::FailureProbability => None,
             };
             Ok((
                 stem,

@@ -11,6 +11,7 @@ mod docs;
 mod domain;
 mod envelope;
 mod envelope_objective;
+mod failure_map;
 mod feasibility;
 mod findings;
 mod fit;
