@@ -6,6 +6,7 @@ mod confidence;
 mod core_cli;
 mod core_input;
 mod core_model;
+mod coverage;
 mod deprecated;
 mod docs;
 mod domain;
