@@ -12,6 +12,7 @@ mod docs;
 mod domain;
 mod envelope;
 mod envelope_objective;
+mod failure_map;
 mod feasibility;
 mod findings;
 mod fit;
