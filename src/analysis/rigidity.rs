@@ -485,6 +485,24 @@ fn radials_of(rows: &[JointRow], file: &Path) -> Result<Radials> {
 /// Reads the flat and deformed joint tables (skeleton CSV format; the
 /// deformed one is not flat and may hold a single radial) and checks the
 /// radial `radial`, or every radial in both files.
+///
+/// The shipped synthetic scans (radials 9 and 17 posed with every hinge at
+/// 1.95 deg, with 0.1 mm digitizing noise) read as rigid segments:
+///
+/// ```
+/// use raygait::analysis::rigidity::{check_files, RigidityOptions};
+/// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+/// let report = check_files(
+///     &root.join("data/rigidity/cownose_flat.csv"),
+///     &root.join("data/rigidity/cownose_deformed.csv"),
+///     None,
+///     &RigidityOptions::default(),
+/// )?;
+/// let radials: Vec<u32> = report.radials.iter().map(|r| r.radial).collect();
+/// assert_eq!(radials, [9, 17]);
+/// assert!(report.radials.iter().all(|r| r.rigid && r.difference_percent < 2.0));
+/// # Ok::<(), raygait::Error>(())
+/// ```
 pub fn check_files(
     flat: &Path,
     deformed: &Path,

@@ -118,6 +118,36 @@ fn non_dominated(mut all: Vec<ParetoPoint>) -> Vec<ParetoPoint> {
 ///
 /// Errors: bad settings, space or flow, `points` outside 2..=200, or no
 /// feasible gait with a defined efficiency at either end.
+///
+/// Three solves on the shipped cownose fin: along the front, more thrust
+/// costs efficiency.
+///
+/// ```
+/// use raygait::analysis::hydro::FlowConditions;
+/// use raygait::analysis::maxamp::pareto_front;
+/// use raygait::analysis::maxamp::{Param, GaitSpace, MaxAmpSettings, Model, Target};
+/// use raygait::model::regions::{Limits, RegionSet};
+/// use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+/// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+/// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;
+/// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;
+/// let limits = Limits::new(&skel, &regions, 0.0)?;
+/// let model = Model::new(&skel, &limits, Target::Tip)?;
+/// let space = GaitSpace::new()
+///     .fix(Param::Nc, 0.2)
+///     .fix(Param::Ns, 0.2)
+///     .fix(Param::Delta, 0.5)
+///     .free(Param::ThetaMax, 0.0..=10.0)
+///     .build()?;
+/// let settings = MaxAmpSettings { steps: 40, ..MaxAmpSettings::default() };
+/// let flow = FlowConditions::sea_water(0.5, 1.0);
+/// let front = pareto_front(&model, &space, flow, &settings, 3, &|_, _| {})?;
+/// assert!(!front.points.is_empty());
+/// for w in front.points.windows(2) {
+///     assert!(w[1].thrust_n > w[0].thrust_n && w[1].efficiency < w[0].efficiency);
+/// }
+/// # Ok::<(), raygait::Error>(())
+/// ```
 pub fn pareto_front(
     model: &Model,
     space: &GaitSpace,

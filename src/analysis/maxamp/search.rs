@@ -121,6 +121,42 @@ struct Candidate {
 ///
 /// Errors only for bad settings or space; the outcome (including
 /// infeasibility) is the result's status. See the module doc.
+///
+/// The shipped cownose fin at the Table 1 Nc, Ns and delta: the answer is
+/// feasible, and a theta_max 2% larger breaks a limit.
+///
+/// ```
+/// use raygait::analysis::maxamp::{maximize, Status};
+/// use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
+/// use raygait::model::regions::Verdict;
+/// use raygait::analysis::maxamp::{Param, GaitSpace, MaxAmpSettings, Model, Target};
+/// use raygait::model::regions::{Limits, RegionSet};
+/// use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+/// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+/// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;
+/// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;
+/// let limits = Limits::new(&skel, &regions, 0.0)?;
+/// let model = Model::new(&skel, &limits, Target::Tip)?;
+/// let space = GaitSpace::new()
+///     .fix(Param::Nc, 0.2)
+///     .fix(Param::Ns, 0.2)
+///     .fix(Param::Delta, 0.5)
+///     .free(Param::ThetaMax, 0.0..=10.0)
+///     .build()?;
+/// let settings = MaxAmpSettings { steps: 40, ..MaxAmpSettings::default() };
+/// let best = maximize(&model, &space, &settings)?;
+/// assert_eq!(best.status, Status::Solved);
+/// let mut ws = Workspace::uniform(&skel, settings.steps, EvalOptions::default())?;
+/// let mut over = best.gait;
+/// over.theta_max *= 1.02;
+/// evaluate(&skel, &mut ws, &over)?;
+/// assert!(!Verdict::new(&skel, &ws, &limits).feasible);
+/// let mut under = best.gait;
+/// under.theta_max *= 0.98;
+/// evaluate(&skel, &mut ws, &under)?;
+/// assert!(Verdict::new(&skel, &ws, &limits).feasible);
+/// # Ok::<(), raygait::Error>(())
+/// ```
 pub fn maximize(model: &Model, space: &GaitSpace, s: &MaxAmpSettings) -> Result<MaxAmpResult> {
     maximize_goal(&mut Goal::amplitude(model), space, s)
 }
@@ -199,6 +235,43 @@ impl PointSolver<'_> {
 ///
 /// Errors only for bad settings or space, or a hydro estimate that cannot
 /// start; the outcome is the result's status.
+///
+/// The most thrust of the shipped cownose fin at 0.5 m/s and 1 Hz: at least
+/// as much as the Table 1 gait gives, which is feasible and in the space.
+///
+/// ```
+/// use raygait::analysis::hydro::FlowConditions;
+/// use raygait::analysis::maxamp::{maximize_goal, Goal, Objective, Status};
+/// use raygait::model::gait::{Gait, GaitDeg};
+/// use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
+/// use raygait::analysis::maxamp::{Param, GaitSpace, MaxAmpSettings, Model, Target};
+/// use raygait::model::regions::{Limits, RegionSet};
+/// use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+/// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+/// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;
+/// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;
+/// let limits = Limits::new(&skel, &regions, 0.0)?;
+/// let model = Model::new(&skel, &limits, Target::Tip)?;
+/// let space = GaitSpace::new()
+///     .fix(Param::Nc, 0.2)
+///     .fix(Param::Ns, 0.2)
+///     .fix(Param::Delta, 0.5)
+///     .free(Param::ThetaMax, 0.0..=10.0)
+///     .build()?;
+/// let settings = MaxAmpSettings { steps: 40, ..MaxAmpSettings::default() };
+/// let flow = FlowConditions::sea_water(0.5, 1.0);
+/// let mut goal = Goal::new(&model, Objective::Thrust, Some(flow), settings.steps)?;
+/// let best = maximize_goal(&mut goal, &space, &settings)?;
+/// assert_eq!(best.status, Status::Solved);
+/// assert_eq!(best.objective.0, Objective::Thrust);
+/// let table1 = Gait::from(GaitDeg { theta_max_deg: 1.45, nc: 0.2, ns: 0.2, delta_deg: 0.5, phase: 0.0 });
+/// let mut ws = Workspace::uniform(&skel, settings.steps, EvalOptions::default())?;
+/// evaluate(&skel, &mut ws, &table1)?;
+/// let thrust_table1 = goal.value(&ws, &table1)?.expect("thrust is defined");
+/// let thrust_best = best.objective.1.expect("thrust is defined");
+/// assert!(thrust_best >= thrust_table1, "{thrust_best} < {thrust_table1}");
+/// # Ok::<(), raygait::Error>(())
+/// ```
 pub fn maximize_goal(
     goal: &mut Goal,
     space: &GaitSpace,
