@@ -362,21 +362,9 @@ fn run_transplant(
     Ok(lines)
 }
 
-/// The keys a Sobol or Morris problem shares.
-struct GlobalKeys<'a> {
-    skeleton: &'a Option<PathBuf>,
-    preset: &'a Option<String>,
-    regions: &'a Option<PathBuf>,
-    level: f64,
-    output: crate::analysis::sensitivity::Output,
-    gait: GaitDeg,
-    steps: usize,
-    pivot: Option<[f64; 2]>,
-}
-
 fn global_spec(
     lp: &LoadedProblem,
-    k: GlobalKeys<'_>,
+    k: &GlobalKeys<'_>,
 ) -> Result<crate::analysis::sensitivity::FinSpec> {
     let skel = match k.skeleton {
         Some(s) => Some(lp.file.existing("skeleton", s)?),
@@ -400,45 +388,54 @@ fn global_spec(
     })
 }
 
+/// The keys a Sobol or Morris problem shares.
+struct GlobalKeys<'a> {
+    title: &'a str,
+    skeleton: &'a Option<PathBuf>,
+    preset: &'a Option<String>,
+    regions: &'a Option<PathBuf>,
+    level: f64,
+    output: crate::analysis::sensitivity::Output,
+    gait: GaitDeg,
+    ranges: &'a str,
+    steps: usize,
+    pivot: Option<[f64; 2]>,
+    output_dir: &'a Option<PathBuf>,
+}
+
+/// The [`GlobalKeys`] of a Sobol or Morris problem, which name them alike.
+macro_rules! global_keys {
+    ($p:expr) => {
+        GlobalKeys {
+            title: &$p.title,
+            skeleton: &$p.skeleton,
+            preset: &$p.preset,
+            regions: &$p.regions,
+            level: $p.level,
+            output: $p.output,
+            gait: $p.gait,
+            ranges: &$p.ranges,
+            steps: $p.steps,
+            pivot: $p.pivot,
+            output_dir: &$p.output_dir,
+        }
+    };
+}
 fn run_sobol(
     lp: &LoadedProblem,
     p: &crate::studies::experiments::SobolProblem,
     progress: OnProgress<'_>,
 ) -> Result<Vec<String>> {
-    let spec = global_spec(
-        lp,
-        GlobalKeys {
-            skeleton: &p.skeleton,
-            preset: &p.preset,
-            regions: &p.regions,
-            level: p.level,
-            output: p.output,
-            gait: p.gait,
-            steps: p.steps,
-            pivot: p.pivot,
-        },
-    )?;
-    let factors = crate::analysis::sensitivity::sobol::parse_ranges(&p.ranges)?;
     let settings = crate::analysis::sensitivity::sobol::SobolSettings {
         samples: p.samples,
         bootstrap: p.bootstrap,
         confidence: p.confidence,
         seed: p.seed,
     };
-    let dir = lp.file.output_dir(&p.output_dir);
-    let oracle = crate::studies::experiments::default_oracle(&spec.gait, spec.samples);
-    let (_, mut lines) = crate::studies::experiments::run_sobol(
-        spec,
-        &factors,
-        &settings,
-        oracle.as_ref(),
-        &dir,
-        progress,
-    )?;
-    if !p.title.is_empty() {
-        lines.insert(0, p.title.clone());
-    }
-    Ok(lines)
+    run_global(lp, global_keys!(p), |spec, factors, oracle, dir| {
+        crate::studies::experiments::run_sobol(spec, factors, &settings, oracle, dir, progress)
+            .map(|(_, lines)| lines)
+    })
 }
 
 fn run_morris(
@@ -446,37 +443,37 @@ fn run_morris(
     p: &crate::studies::experiments::MorrisProblem,
     progress: OnProgress<'_>,
 ) -> Result<Vec<String>> {
-    let spec = global_spec(
-        lp,
-        GlobalKeys {
-            skeleton: &p.skeleton,
-            preset: &p.preset,
-            regions: &p.regions,
-            level: p.level,
-            output: p.output,
-            gait: p.gait,
-            steps: p.steps,
-            pivot: p.pivot,
-        },
-    )?;
-    let factors = crate::analysis::sensitivity::sobol::parse_ranges(&p.ranges)?;
     let settings = crate::analysis::sensitivity::sobol::MorrisSettings {
         trajectories: p.trajectories,
         levels: p.levels,
         seed: p.seed,
     };
-    let dir = lp.file.output_dir(&p.output_dir);
+    run_global(lp, global_keys!(p), |spec, factors, oracle, dir| {
+        crate::studies::experiments::run_morris(spec, factors, &settings, oracle, dir, progress)
+            .map(|(_, lines)| lines)
+    })
+}
+
+/// A global study (Sobol or Morris) of the problem keys `k`: the fin spec,
+/// factors, oracle and output folder built once, then `run`, with the
+/// problem's title first in the report.
+fn run_global(
+    lp: &LoadedProblem,
+    k: GlobalKeys<'_>,
+    run: impl FnOnce(
+        crate::analysis::sensitivity::FinSpec,
+        &[crate::analysis::sensitivity::sobol::Factor],
+        &dyn crate::analysis::amplitude::AmplitudeOracle,
+        &Path,
+    ) -> Result<Vec<String>>,
+) -> Result<Vec<String>> {
+    let spec = global_spec(lp, &k)?;
+    let factors = crate::analysis::sensitivity::sobol::parse_ranges(k.ranges)?;
+    let dir = lp.file.output_dir(k.output_dir);
     let oracle = crate::studies::experiments::default_oracle(&spec.gait, spec.samples);
-    let (_, mut lines) = crate::studies::experiments::run_morris(
-        spec,
-        &factors,
-        &settings,
-        oracle.as_ref(),
-        &dir,
-        progress,
-    )?;
-    if !p.title.is_empty() {
-        lines.insert(0, p.title.clone());
+    let mut lines = run(spec, &factors, oracle.as_ref(), &dir)?;
+    if !k.title.is_empty() {
+        lines.insert(0, k.title.to_string());
     }
     Ok(lines)
 }
