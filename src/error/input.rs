@@ -1,7 +1,7 @@
 //! What is wrong with an input file: one variant per class of fault, each
 //! with the fields (radial, joint, column, key...) a caller can match on.
 
-use super::PolygonFault;
+use super::{CellFault, PolygonFault};
 
 /// What is wrong with an input file. Each variant is one class of fault.
 /// New classes may be added: match with a `_` arm.
@@ -499,6 +499,19 @@ pub enum InputError {
         index: usize,
         /// Number of shards.
         count: usize,
+    },
+    /// A cell of an envelope file (`index`: its place in `cells`) or of a
+    /// checkpoint (`index` absent; the line is the record's) that parses
+    /// but cannot be right.
+    #[error("{}cell {k}: {fault}: the file was edited or damaged; recompute it (delete a checkpoint to start over)", index.map_or(String::new(), |i| format!("cells[{i}], ")))]
+    BadCell {
+        /// Place in the envelope file's `cells` list (0-based).
+        index: Option<usize>,
+        /// The cell number k.
+        k: usize,
+        /// What is wrong (boxed: it is the largest fault, and errors stay
+        /// small on the happy path).
+        fault: Box<CellFault>,
     },
     /// A track's chord station is not a fraction of the chord.
     #[error("column `station`: {value} is not a chord fraction in [0, 1] (0 = leading edge, 1 = trailing edge): give stations as fractions of the chord, not mm")]
