@@ -625,17 +625,18 @@ fn envelope_problem_file_runs_and_the_shipped_one_parses() {
 fn envelope_and_checkpoint_faults_name_their_cell_in_fields() {
     use raygait::error::InputError;
     let (good, env) = small_envelope("env-fields");
-    let mut off = env.clone();
-    off.cells[2].x = 0.3;
-    let e = Envelope::parse(&off.to_json().unwrap(), &good).unwrap_err();
+    let mut bad_axis = env.clone();
+    bad_axis.config.x.n = 0;
+    let e = Envelope::parse(&bad_axis.to_json().unwrap(), &good).unwrap_err();
     assert!(
         matches!(e.input_error(), Some(InputError::Envelope { item: Some(i), reason })
-            if i == "cell 2" && reason.contains("not on the grid")),
+            if i == "config.x" && reason.contains("N must be between")),
         "{e:?}"
     );
-    assert!(e.to_string().contains("cell 2: x, y = 0.3"), "{e}");
+    assert!(e.to_string().contains("config.x: invalid setting"), "{e}");
     // A well-formed record of a cell outside the run.
-    let fp = env.config.fingerprint();
+    let study = study("nc:0:1:3", "ns:0:1:3", 0.0);
+    let fp = study.config.fingerprint();
     let header = format!("raygait-envelope-checkpoint 1 {fp} 9 whole");
     let sum = |s: &str| format!("{:016x}", raygait::io::fnv1a64(s.as_bytes()));
     let mut stray = env.cells[0].clone();
@@ -647,7 +648,7 @@ fn envelope_and_checkpoint_faults_name_their_cell_in_fields() {
         format!("{header}\t{}\n{body}\t{}\n", sum(&header), sum(&body)),
     )
     .unwrap();
-    let e = raygait::io::envelope::read_checkpoint(&ckpt, &fp, 9, None).unwrap_err();
+    let e = raygait::io::envelope::read_checkpoint(&ckpt, &study, None).unwrap_err();
     assert!(
         matches!(
             e.input_error(),
