@@ -24,6 +24,9 @@ pub const MAX_FRAMES: usize = MAX_STEPS;
 pub const MAX_SAMPLES: usize = 1 << 20;
 /// Cells of an envelope grid (the product of its axes' N).
 pub const MAX_GRID_CELLS: usize = 1_000_000;
+/// Span-wise strips of the hydro estimate (`hydro --strips`): each is one
+/// chord-wise section; the default is 20.
+pub const MAX_STRIPS: usize = 100_000;
 /// Worker threads (`--threads`).
 pub const MAX_THREADS: usize = 1024;
 /// Regions in a region file.

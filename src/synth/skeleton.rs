@@ -152,6 +152,21 @@ impl SynthParams {
                 "alpha must lie within +-80 degrees and gamma be finite",
             ));
         }
+        // The spacing 1 + gamma (v - v_pivot) over the chord (v in [0, 1]):
+        // at zero the joint lines crowd into one and never end.
+        let (g, vp) = (self.irjp_gamma, self.irjp_pivot_v);
+        if 1.0 - g * vp <= 0.0 || 1.0 + g * (1.0 - vp) <= 0.0 {
+            let lo = if vp < 1.0 {
+                -1.0 / (1.0 - vp)
+            } else {
+                f64::NEG_INFINITY
+            };
+            let hi = if vp > 0.0 { 1.0 / vp } else { f64::INFINITY };
+            return Err(Error::setting(
+                "irjp_gamma",
+                format!("{g}: the joint-line spacing 1 + gamma (v - v_pivot) must stay positive over the chord; with the pivot at v = {vp}, gamma must lie in ({lo}, {hi})"),
+            ));
+        }
         Ok(())
     }
 
@@ -238,6 +253,8 @@ pub fn generate_chains(p: &SynthParams) -> Result<Vec<Vec<Point3<f64>>>> {
         let mut ts = Vec::new();
         let k_lo = (g_lo / p.segment_length).floor() as i64;
         let k_hi = (g_hi / p.segment_length).ceil() as i64;
+        let lines = usize::try_from(k_hi.saturating_sub(k_lo)).unwrap_or(usize::MAX);
+        limits::check_count("joint lines crossing one radial", lines, limits::MAX_JOINTS)?;
         for k in k_lo..=k_hi {
             let c = k as f64 * p.segment_length;
             let denom = n1 - c * d1;

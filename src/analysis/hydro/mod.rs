@@ -238,7 +238,7 @@ impl HydroWorkspace {
     /// Strips and scratch for `skel` under `settings`.
     pub fn new(skel: &Skeleton, settings: HydroSettings) -> Result<HydroWorkspace> {
         let n = settings.steps;
-        if settings.harmonics == 0 || 2 * settings.harmonics >= n {
+        if settings.harmonics == 0 || settings.harmonics >= n.div_ceil(2) {
             return Err(Error::setting(
                 "harmonics",
                 format!(

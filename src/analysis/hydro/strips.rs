@@ -69,6 +69,7 @@ impl Strips {
         if n == 0 {
             return Err(Error::setting("strips", "at least one strip"));
         }
+        crate::model::limits::check_count("strips", n, crate::model::limits::MAX_STRIPS)?;
         let radials = 1..=skel.radials();
         let x_lo = radials
             .clone()

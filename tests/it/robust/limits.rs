@@ -248,3 +248,61 @@ fn envelope_grids_and_threads_are_bounded() {
     threads.extend(["--x", "nc:0:1:2", "--y", "ns:0:1:2", "--threads", "10000"]);
     refused(&threads, "above the limit of 1024");
 }
+
+#[test]
+fn strips_past_their_limit_and_a_joint_line_spacing_that_reaches_zero_are_refused() {
+    let dir = crate::common::temp_dir("strips-gamma");
+    let (code, _, err) = crate::common::raygait(
+        &[
+            "hydro",
+            "--skeleton",
+            "data/skeletons/cownose.csv",
+            "--theta-max",
+            "1",
+            "--nc",
+            "0",
+            "--ns",
+            "0",
+            "--delta",
+            "0",
+            "--speed",
+            "0.5",
+            "--frequency",
+            "1",
+            "--strips",
+            "18446744073709551615",
+        ],
+        None,
+    );
+    assert_eq!(code, 1, "refused, not a capacity overflow: {err}");
+    assert!(err.contains("above the limit of 100000"), "{err}");
+    // gamma = -1 with the pivot at the leading edge: the spacing
+    // 1 + gamma v is 0 at the trailing edge (this ran for ever).
+    let out = dir.join("s.csv").display().to_string();
+    let synth = |gamma: &str, pivot: &str| {
+        crate::common::raygait(
+            &[
+                "skeleton",
+                "synth",
+                "--preset",
+                "cownose",
+                "--irjp-pivot-v",
+                pivot,
+                &format!("--irjp-gamma={gamma}"),
+                "--out-file",
+                &out,
+            ],
+            None,
+        )
+    };
+    let start = std::time::Instant::now();
+    let (code, _, err) = synth("-1", "0");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("gamma must lie in (-1, inf)"), "{err}");
+    assert!(start.elapsed().as_secs() < 10);
+    let (code, _, err) = synth("-0.99", "0");
+    assert_eq!(code, 0, "just inside the range: {err}");
+    let (code, _, err) = synth("2.5", "0.5");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("gamma must lie in (-2, 2)"), "{err}");
+}

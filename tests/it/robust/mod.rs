@@ -4,6 +4,7 @@
 //! act on (`messages`); envelope cells checked for meaning (`cells`).
 
 mod cells;
+mod cli_props;
 mod fit_period;
 mod inputs;
 mod limits;

@@ -1,0 +1,448 @@
+//! A property of the whole command line (issue 12, section 7): every
+//! numeric flag of every subcommand, given a hostile value (NaN, inf, -0,
+//! huge, tiny, negative, u64::MAX...) with the rest of a working command on
+//! the shipped data, never panics or aborts, never prints NaN or inf, and
+//! exits 0 only with well-formed output (valid JSON under `--json`).
+//!
+//! The flags are read from the binary's own `--help` (a flag is numeric when
+//! clap refuses `abc` for it as a number), so new flags and subcommands are
+//! covered without editing this file; a subcommand with numeric flags but
+//! no working command line in [`base`] fails the test.
+//!
+//! The default test tries a fixed sample of the values per flag; the whole
+//! matrix is behind `#[ignore]`:
+//! `cargo test --release --test it robust::cli_props -- --ignored`.
+
+use crate::common::{root, temp_dir};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+const HOSTILE: [&str; 11] = [
+    "NaN",
+    "inf",
+    "-inf",
+    "-0",
+    "1e308",
+    "1e-308",
+    "-1",
+    "0",
+    "18446744073709551615",
+    "-9223372036854775808",
+    "1e12",
+];
+
+/// A run longer than this is a hang.
+const TIMEOUT: Duration = Duration::from_secs(60);
+
+const GAIT: [&str; 8] = [
+    "--theta-max",
+    "1.45",
+    "--nc",
+    "0.2",
+    "--ns",
+    "0.2",
+    "--delta",
+    "0.5",
+];
+
+/// A working command line of each subcommand with numeric flags, on the
+/// shipped data (`{out}`: a fresh folder of the run).
+fn base(command: &str) -> Option<Vec<&'static str>> {
+    let sk = ["--skeleton", "data/skeletons/cownose.csv"];
+    let rg = ["--regions", "data/regions/cownose.toml"];
+    let steps = ["--steps", "20"];
+    let v: Vec<&'static str> = match command {
+        "simulate" => [&sk[..], &GAIT, &rg, &steps, &["--json"]].concat(),
+        "maxamp" => [
+            &sk[..],
+            &rg,
+            &["--fix", "nc=0.2,ns=0.2,delta=0.5"],
+            &steps,
+            &["--json"],
+        ]
+        .concat(),
+        "envelope" => [
+            &sk[..],
+            &rg,
+            &[
+                "--x",
+                "nc:0:1:2",
+                "--y",
+                "ns:0:1:2",
+                "--out",
+                "{out}",
+                "--threads",
+                "1",
+            ],
+            &steps,
+        ]
+        .concat(),
+        "envelope query" => vec![
+            "tests/data/envelope_v1/envelope.json",
+            "--nc",
+            "0.5",
+            "--ns",
+            "0.5",
+            "--json",
+        ],
+        "skeleton synth" => vec!["--preset", "cownose", "--out-file", "{out}/s.csv"],
+        "skeleton info" => sk.to_vec(),
+        "rigidity" => vec![
+            "--flat",
+            "data/rigidity/cownose_flat.csv",
+            "--deformed",
+            "data/rigidity/cownose_deformed.csv",
+            "--json",
+        ],
+        "irjp" => [&sk[..], &["--alpha", "0.5", "--out-file", "{out}/i.csv"]].concat(),
+        "sensitivity local" => [&sk[..], &GAIT, &rg, &steps, &["--json"]].concat(),
+        "sensitivity sobol" => [
+            &sk[..],
+            &rg,
+            &GAIT,
+            &steps,
+            &[
+                "--range",
+                "theta_max=1:2",
+                "--samples",
+                "8",
+                "--bootstrap",
+                "10",
+                "--out",
+                "{out}",
+            ],
+        ]
+        .concat(),
+        "sensitivity morris" => [
+            &sk[..],
+            &rg,
+            &GAIT,
+            &steps,
+            &[
+                "--range",
+                "theta_max=1:2",
+                "--trajectories",
+                "3",
+                "--out",
+                "{out}",
+            ],
+        ]
+        .concat(),
+        "fit" => [&sk[..], &["--track", "data/tracks/cownose.csv", "--json"]].concat(),
+        "hydro" => [
+            &sk[..],
+            &GAIT,
+            &steps,
+            &["--speed", "0.5", "--frequency", "1", "--json"],
+        ]
+        .concat(),
+        "hydro pareto" => [
+            &sk[..],
+            &rg,
+            &steps,
+            &[
+                "--speed",
+                "0.5",
+                "--frequency",
+                "1",
+                "--points",
+                "2",
+                "--out",
+                "{out}",
+                "--json",
+            ],
+        ]
+        .concat(),
+        "track synth" => [
+            &sk[..],
+            &GAIT,
+            &["--frames", "30", "--out-file", "{out}/t.csv"],
+        ]
+        .concat(),
+        "track info" => vec![
+            "--track",
+            "data/tracks/dlc_example.csv",
+            "--dlc-config",
+            "data/tracks/dlc_example.toml",
+        ],
+        _ => return None,
+    };
+    Some(v)
+}
+
+fn output(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_raygait"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run raygait");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The subcommands of `path` (a command line prefix) from its `--help`.
+fn subcommands(path: &[String]) -> Vec<String> {
+    let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
+    args.push("--help");
+    let (_, help, _) = output(&args);
+    let Some(list) = help.split("Commands:\n").nth(1) else {
+        return Vec::new();
+    };
+    list.lines()
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .map(String::from)
+        .collect()
+}
+
+/// Every leaf command, as its words (`["sensitivity", "sobol"]`); a command
+/// with subcommands and flags of its own (`envelope`) is a leaf too.
+fn commands() -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    let mut todo = vec![Vec::new()];
+    while let Some(path) = todo.pop() {
+        let subs = subcommands(&path);
+        if !path.is_empty() && (subs.is_empty() || !flags(&path).is_empty()) {
+            out.push(path.clone());
+        }
+        for s in subs {
+            let mut p = path.clone();
+            p.push(s);
+            todo.push(p);
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The flags of `path` that take a value, from its `--help`.
+fn flags(path: &[String]) -> Vec<String> {
+    let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
+    args.push("--help");
+    let (_, help, _) = output(&args);
+    let options = help.split("Options:\n").nth(1).unwrap_or("");
+    options
+        .lines()
+        .filter_map(|l| {
+            let l = l.trim_start();
+            let l = l
+                .strip_prefix("-")
+                .filter(|r| r.len() > 3 && &r[1..3] == ", ")
+                .map_or(l, |r| &r[3..]);
+            let flag = l.strip_prefix("--")?.split([' ', '=']).next()?;
+            let takes_value = l[2 + flag.len()..].starts_with(" <");
+            takes_value.then(|| format!("--{flag}"))
+        })
+        .collect()
+}
+
+/// The flags of `path` whose value clap parses as a number.
+fn numeric_flags(path: &[String]) -> Vec<String> {
+    flags(path)
+        .into_iter()
+        .filter(|f| {
+            let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
+            let probe = format!("{f}=abc");
+            args.push(&probe);
+            let (code, _, err) = output(&args);
+            code == 2 && err.contains("invalid value 'abc'") && !err.contains("possible values")
+        })
+        .collect()
+}
+
+/// A word of output that is a NaN or an infinity.
+fn non_finite_word(text: &str) -> Option<String> {
+    text.split(|c: char| !(c.is_alphanumeric() || c == '.'))
+        .find(|w| matches!(w.to_ascii_lowercase().as_str(), "nan" | "inf" | "infinity"))
+        .map(String::from)
+}
+
+/// One case: `command` with `flag` set to `value`.
+struct Case {
+    command: Vec<String>,
+    flag: String,
+    value: &'static str,
+}
+
+fn args_of(case: &Case, out: &Path) -> Vec<String> {
+    let base = base(&case.command.join(" ")).expect("a base command line");
+    let out = out.display().to_string();
+    let mut args: Vec<String> = case.command.clone();
+    let mut skip = false;
+    for a in base {
+        if skip {
+            skip = false;
+            continue;
+        }
+        if a == case.flag {
+            skip = true;
+            continue;
+        }
+        args.push(a.replace("{out}", &out));
+    }
+    args.push(format!("{}={}", case.flag, case.value));
+    args
+}
+
+/// Runs one case; returns what is wrong with it, if anything.
+fn check(case: &Case, dir: &Path, n: usize) -> Option<String> {
+    let out = dir.join(format!("run{n}"));
+    std::fs::create_dir_all(&out).expect("out dir");
+    let args = args_of(case, &out);
+    let (so, se) = (out.join("stdout"), out.join("stderr"));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_raygait"))
+        .args(&args)
+        .current_dir(root())
+        .stdout(Stdio::from(std::fs::File::create(&so).expect("stdout")))
+        .stderr(Stdio::from(std::fs::File::create(&se).expect("stderr")))
+        .spawn()
+        .expect("spawn");
+    let start = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            break Some(s);
+        }
+        if start.elapsed() > TIMEOUT {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let line = args.join(" ");
+    let Some(status) = status else {
+        return Some(format!("{line}: still running after {TIMEOUT:?}"));
+    };
+    let stdout = std::fs::read_to_string(&so).unwrap_or_default();
+    let stderr = std::fs::read_to_string(&se).unwrap_or_default();
+    let _ = std::fs::remove_dir_all(&out);
+    let code = status.code().unwrap_or(-1);
+    let say = |what: &str| Some(format!("{line}: {what} (exit {code})\n{stderr}"));
+    if !(0..=3).contains(&code) {
+        return say("exit code not 0-3 (panic, abort or signal)");
+    }
+    if stderr.contains("panicked") {
+        return say("panicked");
+    }
+    if code != 0 {
+        return None;
+    }
+    if let Some(w) = non_finite_word(&stdout) {
+        return say(&format!("`{w}` in the output:\n{stdout}"));
+    }
+    if args.iter().any(|a| a == "--json")
+        && serde_json::from_str::<serde_json::Value>(&stdout).is_err()
+    {
+        return say(&format!("not one JSON value:\n{stdout}"));
+    }
+    None
+}
+
+/// The cases: each numeric flag of each command with `values(flag)`.
+fn cases(values: &dyn Fn(usize) -> Vec<&'static str>) -> Vec<Case> {
+    let mut out = Vec::new();
+    let mut uncovered = Vec::new();
+    for command in commands() {
+        let numeric = numeric_flags(&command);
+        let name = command.join(" ");
+        if numeric.is_empty() {
+            continue;
+        }
+        if base(&name).is_none() {
+            uncovered.push(name);
+            continue;
+        }
+        for flag in numeric {
+            for value in values(out.len()) {
+                out.push(Case {
+                    command: command.clone(),
+                    flag: flag.clone(),
+                    value,
+                });
+            }
+        }
+    }
+    assert!(
+        uncovered.is_empty(),
+        "subcommands with numeric flags but no base command line in cli_props::base: {uncovered:?}"
+    );
+    out
+}
+
+fn run_all(cases: &[Case], dir: &Path) {
+    let next = AtomicUsize::new(0);
+    let failures = Mutex::new(Vec::new());
+    std::thread::scope(|s| {
+        for _ in 0..2 {
+            s.spawn(|| loop {
+                let n = next.fetch_add(1, Ordering::Relaxed);
+                let Some(case) = cases.get(n) else { break };
+                if let Some(f) = check(case, dir, n) {
+                    failures.lock().expect("failures").push(f);
+                }
+            });
+        }
+    });
+    let failures = failures.into_inner().expect("failures");
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n\n")
+    );
+}
+
+fn working_base_lines_run(dir: &Path) {
+    for command in commands() {
+        let name = command.join(" ");
+        if base(&name).is_none() {
+            continue;
+        }
+        let case = Case {
+            command,
+            flag: "--help".into(),
+            value: "",
+        };
+        let out: PathBuf = dir.join("base");
+        std::fs::create_dir_all(&out).expect("dir");
+        let mut args = args_of(&case, &out);
+        args.pop();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, _, err) = output(&args);
+        assert_eq!(code, 0, "the base line of `{name}` works: {err}");
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}
+
+#[test]
+fn every_numeric_flag_survives_a_sample_of_hostile_values() {
+    let dir = temp_dir("cli-props");
+    working_base_lines_run(&dir);
+    // NaN for every flag, and two more values, rotating through the rest.
+    let cases = cases(&|n| {
+        let rest = &HOSTILE[1..];
+        vec![
+            HOSTILE[0],
+            rest[(2 * n) % rest.len()],
+            rest[(2 * n + 1) % rest.len()],
+        ]
+    });
+    assert!(cases.len() > 300, "{} cases: flags found", cases.len());
+    run_all(&cases, &dir);
+}
+
+#[test]
+#[ignore = "the whole matrix, a few minutes: cargo test --release --test it robust::cli_props -- --ignored"]
+fn every_numeric_flag_survives_every_hostile_value() {
+    let dir = temp_dir("cli-props-all");
+    working_base_lines_run(&dir);
+    run_all(&cases(&|_| HOSTILE.to_vec()), &dir);
+}
