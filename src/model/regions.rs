@@ -555,6 +555,14 @@ impl Verdict {
     /// `limits` were built by [`Limits::new`] (or [`Limits::uniform`]) for
     /// `skel` (one limit per link, one per region).
     pub fn new(skel: &Skeleton, ws: &Workspace, limits: &Limits) -> Verdict {
+        let peaks: Vec<f64> = (0..skel.links().len()).map(|l| ws.peak_strain(l)).collect();
+        Verdict::from_peaks(skel, &peaks, limits)
+    }
+
+    /// The verdict of peak strains `peaks` (one per link of `skel`, in
+    /// its order). A peak that is not a finite number counts as over its
+    /// limit, so a verdict over a NaN is never feasible.
+    pub fn from_peaks(skel: &Skeleton, peaks: &[f64], limits: &Limits) -> Verdict {
         let set = limits.regions();
         let links = skel.links();
         let mut regions: Vec<RegionVerdict> = set
@@ -578,7 +586,7 @@ impl Verdict {
         let mut share = Vec::with_capacity(links.len());
         for (l, link) in links.iter().enumerate() {
             let ri = limits.region_of[l];
-            let e = ws.peak_strain(l);
+            let e = peaks[l];
             let lim = limits.link[l];
             let reg = &set.regions[ri];
             let p = failure_probability(e, reg.mean, reg.sd);
@@ -587,11 +595,11 @@ impl Verdict {
             total_area += link.area;
             let v = &mut regions[ri];
             v.links += 1;
-            if e > lim {
+            if e.is_nan() || e > lim {
                 over_area += link.area;
                 v.links_over += 1;
             }
-            if v.peak_strain.is_none_or(|pk| e > pk) {
+            if v.peak_strain.is_none_or(|pk| e > pk || e.is_nan()) {
                 v.peak_strain = Some(e);
                 v.worst_radial = Some(link.radial);
                 v.worst_joint = Some(link.joint);

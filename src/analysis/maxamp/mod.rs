@@ -270,11 +270,16 @@ impl<'a> Model<'a> {
         std::array::from_fn(|p| a[p] - b[p])
     }
 
-    /// The link with the largest peak strain / limit, and that ratio.
+    /// The link with the largest peak strain / limit, and that ratio (the
+    /// first NaN ratio, if any: a NaN is never read as within its limit).
     pub fn worst_link(&self, ws: &Workspace) -> (usize, f64) {
         let mut best = (0, f64::NEG_INFINITY);
         for (l, inv) in self.inv_limit.iter().enumerate() {
             let r = ws.peak_strain(l) * inv;
+            // A NaN is the worst of all, never skipped by the comparison.
+            if r.is_nan() {
+                return (l, r);
+            }
             if r > best.1 {
                 best = (l, r);
             }

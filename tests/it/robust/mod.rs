@@ -10,6 +10,7 @@ mod inputs;
 mod limits;
 mod messages;
 mod outputs;
+mod verdicts;
 
 use crate::common::{shipped, temp_dir};
 use raygait::error::InputError;
