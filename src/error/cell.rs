@@ -1,9 +1,8 @@
-//! Why a cell read back from an envelope file or a checkpoint cannot be
-//! right.
+//! Why an envelope cell cannot be right.
 
 use std::fmt;
 
-/// Why an envelope cell cannot be right (see [`InputError::BadCell`]).
+/// Why an envelope cell cannot be right (see [`InputError::BadCell`](super::InputError::BadCell)).
 #[derive(Debug, Clone, PartialEq)]
 pub enum CellFault {
     /// Its x, y are not the grid's values at its k.

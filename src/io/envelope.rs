@@ -31,7 +31,26 @@ pub const VERSION: u32 = 1;
 const CHECKPOINT_MAGIC: &str = "raygait-envelope-checkpoint";
 
 fn env_error(file: &Path, line: Option<usize>, what: String) -> Error {
-    Error::input(file, line, InputError::Envelope(what))
+    Error::input(
+        file,
+        line,
+        InputError::Envelope {
+            item: None,
+            reason: what,
+        },
+    )
+}
+
+/// An envelope fault in one part of the file: a key or a cell.
+fn part_error(file: &Path, item: String, reason: impl Into<String>) -> Error {
+    Error::input(
+        file,
+        None,
+        InputError::Envelope {
+            item: Some(item),
+            reason: reason.into(),
+        },
+    )
 }
 
 impl EnvelopeConfig {
@@ -111,7 +130,7 @@ impl Envelope {
         let c = &self.config;
         for (name, a) in [("x", &c.x), ("y", &c.y)] {
             a.validate()
-                .map_err(|e| env_error(file, None, format!("config.{name}: {e}")))?;
+                .map_err(|e| part_error(file, format!("config.{name}"), e.to_string()))?;
         }
         if c.x.param == c.y.param {
             return Err(env_error(
@@ -160,7 +179,15 @@ impl Envelope {
             }
             cell.check(c).map_err(|fault| {
                 let (index, k) = (Some(n), cell.k);
-                Error::input(file, None, InputError::BadCell { index, k, fault })
+                Error::input(
+                    file,
+                    None,
+                    InputError::BadCell {
+                        index,
+                        k,
+                        fault: Box::new(fault),
+                    },
+                )
             })?;
         }
         if let Some(k) = expect.next() {
@@ -284,15 +311,15 @@ pub fn read_checkpoint(path: &Path, study: &Study, shard: Option<Shard>) -> Resu
         }
         Err(e) => return Err(Error::io(path, e)),
     };
-    let bad =
-        |line: usize, what: String| Error::input(path, Some(line), InputError::Checkpoint(what));
+    let fault = |line: Option<usize>, cell: Option<usize>, reason: String| {
+        Error::input(path, line, InputError::Checkpoint { cell, reason })
+    };
+    let bad = |line: usize, reason: String| fault(Some(line), None, reason);
     let text = std::str::from_utf8(&bytes).map_err(|_| {
-        Error::input(
-            path,
+        fault(
             None,
-            InputError::Checkpoint(
-                "not text: the checkpoint is damaged; delete it to start over".into(),
-            ),
+            None,
+            "not text: the checkpoint is damaged; delete it to start over".into(),
         )
     })?;
     let torn_tail = !text.is_empty() && !text.ends_with('\n');
@@ -333,19 +360,29 @@ pub fn read_checkpoint(path: &Path, study: &Study, shard: Option<Shard>) -> Resu
         let cell: Cell = serde_json::from_str(body)
             .map_err(|e| bad(lineno, format!("record is not a cell: {e}")))?;
         if cell.k >= cells || shard.is_some_and(|s| !s.owns(cell.k)) {
-            return Err(bad(
-                lineno,
-                format!("cell {} is not part of this run", cell.k),
+            return Err(fault(
+                Some(lineno),
+                Some(cell.k),
+                "is not part of this run".into(),
             ));
         }
         study.check_cell(&cell).map_err(|fault| {
             let (index, k) = (None, cell.k);
-            Error::input(path, Some(lineno), InputError::BadCell { index, k, fault })
+            Error::input(
+                path,
+                Some(lineno),
+                InputError::BadCell {
+                    index,
+                    k,
+                    fault: Box::new(fault),
+                },
+            )
         })?;
         if out.get(&cell.k).is_some_and(|c| *c != cell) {
-            return Err(bad(
-                lineno,
-                format!("cell {} is recorded twice with different values", cell.k),
+            return Err(fault(
+                Some(lineno),
+                Some(cell.k),
+                "is recorded twice with different values".into(),
             ));
         }
         out.insert(cell.k, cell);
