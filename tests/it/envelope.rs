@@ -629,13 +629,25 @@ fn envelope_and_checkpoint_faults_name_their_cell_in_fields() {
     off.cells[2].x = 0.3;
     let e = Envelope::parse(&off.to_json().unwrap(), &good).unwrap_err();
     assert!(
-        matches!(e.input_error(), Some(InputError::Envelope { item: Some(i), reason })
-            if i == "cell 2" && reason.contains("not on the grid")),
+        matches!(
+            e.input_error(),
+            Some(InputError::BadCell {
+                index: Some(2),
+                k: 2,
+                fault
+            }) if matches!(**fault, raygait::error::CellFault::OffGrid { .. })
+        ),
         "{e:?}"
     );
     assert!(e.to_string().contains("cell 2: x, y = 0.3"), "{e}");
     // A well-formed record of a cell outside the run.
+    let (sk, rg) = files();
+    let mut setup = raygait::analysis::envelope::EnvelopeSetup::new(sk.into(), rg.into());
+    setup.x = "nc:0:1:3".into();
+    setup.y = "ns:0:1:3".into();
+    let study = raygait::analysis::envelope::Study::new(&setup, &shipped(".")).unwrap();
     let fp = env.config.fingerprint();
+    assert_eq!(study.config.fingerprint(), fp, "the study of the envelope");
     let header = format!("raygait-envelope-checkpoint 1 {fp} 9 whole");
     let sum = |s: &str| format!("{:016x}", raygait::io::fnv1a64(s.as_bytes()));
     let mut stray = env.cells[0].clone();
@@ -647,7 +659,7 @@ fn envelope_and_checkpoint_faults_name_their_cell_in_fields() {
         format!("{header}\t{}\n{body}\t{}\n", sum(&header), sum(&body)),
     )
     .unwrap();
-    let e = raygait::io::envelope::read_checkpoint(&ckpt, &fp, 9, None).unwrap_err();
+    let e = raygait::io::envelope::read_checkpoint(&ckpt, &study, None).unwrap_err();
     assert!(
         matches!(
             e.input_error(),
