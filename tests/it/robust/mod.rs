@@ -4,11 +4,13 @@
 //! act on (`messages`); envelope cells checked for meaning (`cells`).
 
 mod cells;
+mod cli_props;
 mod fit_period;
 mod inputs;
 mod limits;
 mod messages;
 mod outputs;
+mod verdicts;
 
 use crate::common::{shipped, temp_dir};
 use raygait::error::InputError;
