@@ -4,8 +4,8 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Point3;
 use raygait::analysis::rigidity::{check_radial, RigidityOptions};
 use raygait::analysis::tensile::analyze;
+use raygait::io::skeleton::read_joint_table;
 use raygait::io::tensile::{load_tests, read_sites};
-use raygait::model::skeleton::read_joint_table;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 

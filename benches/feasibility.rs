@@ -3,10 +3,11 @@
 //! (8 shifted replicates of 256 Sobol points, 100 steps per cycle).
 use criterion::{criterion_group, criterion_main, Criterion};
 use raygait::analysis::feasibility::{feasible_probability, FeasibilitySettings, GaitUncertainty};
+use raygait::io::skeleton::read_skeleton;
 use raygait::model::gait::{Gait, COWNOSE_TABLE1};
 use raygait::model::kinematics::{EvalOptions, Workspace};
 use raygait::model::regions::RegionSet;
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use std::hint::black_box;
 use std::path::Path;
 

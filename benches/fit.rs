@@ -2,8 +2,9 @@
 //! 6-station x 100-frame synthetic cownose track, as the issue asks.
 use criterion::{criterion_group, criterion_main, Criterion};
 use raygait::analysis::fit::{fit_track, Constraint, FitSettings};
+use raygait::io::skeleton::read_skeleton;
 use raygait::model::regions::{Limits, RegionSet};
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use raygait::synth::track::{synth_track, TrackSynth, DEFAULT_STATIONS};
 use raygait::Gait;
 use std::hint::black_box;

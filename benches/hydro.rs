@@ -3,8 +3,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use raygait::analysis::hydro::{estimate, FlowConditions, HydroSettings, HydroWorkspace};
+use raygait::io::skeleton::read_skeleton;
 use raygait::model::gait::{Gait, COWNOSE_TABLE1};
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use std::hint::black_box;
 use std::path::Path;
 

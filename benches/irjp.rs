@@ -6,10 +6,11 @@ use oracle::BisectionAmplitude;
 use raygait::analysis::sensitivity::{local_sensitivity, LocalSettings, SlideJacobian};
 use raygait::geometry::irjp::{apply_pattern, IrjpOptions, Pattern};
 use raygait::geometry::transplant::{transplant, TransplantSettings};
+use raygait::io::skeleton::read_skeleton;
 use raygait::model::gait::{Gait, COWNOSE_TABLE1};
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::{Limits, RegionSet};
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use std::hint::black_box;
 use std::path::Path;
 

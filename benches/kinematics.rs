@@ -1,7 +1,8 @@
 //! Forward model on the shipped cownose skeleton, 100 samples per cycle.
 use criterion::{criterion_group, criterion_main, Criterion};
+use raygait::io::skeleton::read_skeleton;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use raygait::Gait;
 use std::hint::black_box;
 use std::path::Path;

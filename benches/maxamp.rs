@@ -4,8 +4,9 @@
 //! are built outside the timed loop; the search is timed.
 use criterion::{criterion_group, criterion_main, Criterion};
 use raygait::analysis::maxamp::{maximize, MaxAmpSettings, Model, SpaceSpec, Status, Target};
+use raygait::io::skeleton::read_skeleton;
 use raygait::model::regions::{Limits, RegionSet};
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use std::hint::black_box;
 use std::path::Path;
 

@@ -1,9 +1,10 @@
 //! Regional limits on the shipped cownose skeleton and region file: link
 //! assignment (Limits::new), one verdict, and a verdict with its evaluation.
 use criterion::{criterion_group, criterion_main, Criterion};
+use raygait::io::skeleton::read_skeleton;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::{Limits, RegionSet, Verdict};
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use raygait::Gait;
 use std::hint::black_box;
 use std::path::Path;

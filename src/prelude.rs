@@ -6,9 +6,10 @@ pub use crate::analysis::maxamp::{
     maximize, GaitSpace, MaxAmpResult, MaxAmpSettings, Model as MaxAmpModel, Param, Target,
 };
 pub use crate::error::{Error, Result};
+pub use crate::io::skeleton::read_skeleton;
 pub use crate::io::track::read_track;
 pub use crate::model::gait::{Gait, GaitDeg};
 pub use crate::model::kinematics::{evaluate, EvalOptions, Stations, Workspace};
 pub use crate::model::regions::{Limits, RegionSet, Verdict};
-pub use crate::model::skeleton::{read_skeleton, Skeleton, SkeletonOptions};
+pub use crate::model::skeleton::{Skeleton, SkeletonOptions};
 pub use crate::model::track::Track;

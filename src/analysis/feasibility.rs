@@ -255,7 +255,8 @@ pub fn hold_probability(peak: f64, mean: f64, sd: f64) -> f64 {
 /// use raygait::model::gait::{Gait, COWNOSE_TABLE1};
 /// use raygait::model::kinematics::{EvalOptions, Workspace};
 /// use raygait::model::regions::RegionSet;
-/// use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+/// use raygait::io::skeleton::read_skeleton;
+/// use raygait::model::skeleton::SkeletonOptions;
 /// use std::path::Path;
 /// let root = Path::new(env!("CARGO_MANIFEST_DIR"));
 /// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;

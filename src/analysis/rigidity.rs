@@ -33,7 +33,7 @@
 //! the tolerance are named.
 
 use crate::error::{Error, InputError, Result};
-use crate::model::skeleton::{read_joint_table, JointRow};
+use crate::model::skeleton::JointRow;
 use crate::solvers::lm::{levenberg_marquardt, LmStatus};
 use nalgebra::{DVector, Point3};
 use serde::Serialize;
@@ -482,19 +482,26 @@ fn radials_of(rows: &[JointRow], file: &Path) -> Result<Radials> {
     Ok(out)
 }
 
-/// Reads the flat and deformed joint tables (skeleton CSV format; the
-/// deformed one is not flat and may hold a single radial) and checks the
-/// radial `radial`, or every radial in both files.
+/// Checks the radial `radial`, or every radial in both tables, of a flat
+/// and a deformed joint table (rows as the skeleton CSV gives them; the
+/// deformed one is not flat and may hold a single radial). `files` name the
+/// two tables in messages; [`crate::io::rigidity::check_files`] reads them
+/// from disk.
 ///
 /// The shipped synthetic scans (radials 9 and 17 posed with every hinge at
 /// 1.95 deg, with 0.1 mm digitizing noise) read as rigid segments:
 ///
 /// ```
-/// use raygait::analysis::rigidity::{check_files, RigidityOptions};
+/// use raygait::analysis::rigidity::{check_tables, RigidityOptions};
+/// use raygait::io::skeleton::read_joint_table;
 /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-/// let report = check_files(
-///     &root.join("data/rigidity/cownose_flat.csv"),
-///     &root.join("data/rigidity/cownose_deformed.csv"),
+/// let (flat, deformed) = (
+///     root.join("data/rigidity/cownose_flat.csv"),
+///     root.join("data/rigidity/cownose_deformed.csv"),
+/// );
+/// let report = check_tables(
+///     [&read_joint_table(&flat)?, &read_joint_table(&deformed)?],
+///     [&flat, &deformed],
 ///     None,
 ///     &RigidityOptions::default(),
 /// )?;
@@ -503,9 +510,9 @@ fn radials_of(rows: &[JointRow], file: &Path) -> Result<Radials> {
 /// assert!(report.radials.iter().all(|r| r.rigid && r.difference_percent < 2.0));
 /// # Ok::<(), raygait::Error>(())
 /// ```
-pub fn check_files(
-    flat: &Path,
-    deformed: &Path,
+pub fn check_tables(
+    [flat_rows, deformed_rows]: [&[JointRow]; 2],
+    [flat, deformed]: [&Path; 2],
     radial: Option<u32>,
     opts: &RigidityOptions,
 ) -> Result<RigidityReport> {
@@ -520,8 +527,8 @@ pub fn check_files(
             ));
         }
     }
-    let fr = radials_of(&read_joint_table(flat)?, flat)?;
-    let dr = radials_of(&read_joint_table(deformed)?, deformed)?;
+    let fr = radials_of(flat_rows, flat)?;
+    let dr = radials_of(deformed_rows, deformed)?;
     let mut warnings = Vec::new();
     let chosen = chosen_radials(&fr, &dr, [flat, deformed], radial, &mut warnings)?;
     let radials = chosen

@@ -2,9 +2,10 @@
 //! deformed; `rigidity synth` writes the synthetic example pair.
 
 use clap::{Args, Subcommand};
-use raygait::analysis::rigidity::{check_files, Align, RigidityOptions};
+use raygait::analysis::rigidity::{Align, RigidityOptions};
+use raygait::io::rigidity::check_files;
+use raygait::io::skeleton::read_joint_table;
 use raygait::io::write_atomic;
-use raygait::model::skeleton::read_joint_table;
 use raygait::plot::rigidity::RadialFigure;
 use raygait::synth::rigidity::synth_pair;
 use std::path::PathBuf;

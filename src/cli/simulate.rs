@@ -6,10 +6,11 @@ use raygait::analysis::feasibility::{
 };
 use raygait::analysis::report::{SimulateJson, SimulateSummary};
 use raygait::io::report::{links_csv, links_csv_with_regions, positions_csv};
+use raygait::io::skeleton::read_skeleton;
 use raygait::io::write_atomic;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::{Limits, RegionSet, Verdict};
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use raygait::plot::deformed::{DeformedFin, DEFORMED_PHASES};
 use raygait::plot::strainmap::{ColorBy, StrainMap};
 use std::path::PathBuf;

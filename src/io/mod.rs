@@ -24,6 +24,8 @@ pub mod envelope;
 pub mod outputs;
 pub mod regions;
 pub mod report;
+pub mod rigidity;
+pub mod skeleton;
 pub mod tensile;
 pub mod track;
 pub mod vtk;

@@ -58,8 +58,8 @@
 use crate::analysis::tensile::{LimitsReport, Sample, Sites, MAX_STRAIN, MIN_ROWS};
 use crate::error::{Error, InputError, Location, Result};
 use crate::io::read_text;
+use crate::io::skeleton::parse_finite;
 use crate::model::regions::{Region, RegionSet};
-use crate::model::skeleton::parse_finite;
 use crate::synth::tensile::{generate, REGION_FILES};
 use serde::Deserialize;
 use std::collections::BTreeMap;

@@ -23,7 +23,7 @@
 //! (`crate::model::track::assemble`).
 
 use crate::error::{Error, InputError, Result};
-use crate::model::skeleton::parse_finite;
+use crate::io::skeleton::parse_finite;
 use crate::model::track::{
     assemble, DlcConfig, DlcOptions, Raw, RestPlane, Track, DLC_COORDS, TIDY_HEADER,
 };

@@ -13,9 +13,10 @@ use crate::error::{Error, Result};
 use crate::io::envelope::{
     checkpoint_name, read_checkpoint, shard_file_name, Checkpoint, FORMAT, VERSION,
 };
+use crate::io::skeleton::read_skeleton;
 use crate::io::{fnv1a64, OutputSet};
 use crate::model::regions::RegionSet;
-use crate::model::skeleton::{read_skeleton, SkeletonOptions};
+use crate::model::skeleton::SkeletonOptions;
 use crate::solvers::progress::{Counter, OnProgress};
 use std::path::{Path, PathBuf};
 

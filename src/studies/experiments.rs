@@ -294,7 +294,7 @@ pub fn global_base(
     use crate::analysis::sensitivity::Base;
     match (skeleton, preset_name) {
         (Some(path), None) => {
-            let (s, _) = crate::model::skeleton::read_skeleton(
+            let (s, _) = crate::io::skeleton::read_skeleton(
                 path,
                 crate::model::skeleton::SkeletonOptions::default(),
             )?;

@@ -1,7 +1,8 @@
 //! The location of a problem file, against which the paths it names resolve.
 
 use crate::error::{Error, InputError, Result};
-use crate::model::skeleton::{read_skeleton, Skeleton, SkeletonOptions};
+use crate::io::skeleton::read_skeleton;
+use crate::model::skeleton::{Skeleton, SkeletonOptions};
 use std::path::{Path, PathBuf};
 
 /// Where a problem file sits: paths named in it resolve against its folder.

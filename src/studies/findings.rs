@@ -10,7 +10,7 @@
 //! readings of figure 11 ([`crate::studies::transplant`]), the simulate
 //! summary ([`crate::analysis::report::SimulateSummary`]), the fit
 //! ([`crate::analysis::fit::fit_track`]) and the rigidity check
-//! ([`crate::analysis::rigidity::check_files`]).
+//! ([`crate::io::rigidity::check_files`]).
 //!
 //! A criterion is a list of conditions, each a measured quantity, a
 //! comparison (`at_least`, `at_most`) and a value: a threshold, a direction
@@ -20,9 +20,10 @@
 
 use crate::analysis::fit::{fit_track, FitSettings};
 use crate::analysis::report::{margin_range, SimulateSummary};
-use crate::analysis::rigidity::{check_files, RigidityOptions};
+use crate::analysis::rigidity::RigidityOptions;
 use crate::error::{toml_error, Error, InputError, Result};
 use crate::geometry::transplant::{transplant, TransplantSettings};
+use crate::io::rigidity::check_files;
 use crate::io::track::read_track;
 use crate::io::OutputSet;
 use crate::model::gait::{Gait, GaitDeg};

@@ -313,8 +313,8 @@ pub fn run_transplant(
     let [source_path, target_path, regions_path] = paths;
     let out = OutputSet::open(dir)?;
     let opts = crate::model::skeleton::SkeletonOptions::default();
-    let (source, _) = crate::model::skeleton::read_skeleton(source_path, opts)?;
-    let (target, _) = crate::model::skeleton::read_skeleton(target_path, opts)?;
+    let (source, _) = crate::io::skeleton::read_skeleton(source_path, opts)?;
+    let (target, _) = crate::io::skeleton::read_skeleton(target_path, opts)?;
     let set = RegionSet::read(regions_path)?;
     let settings = TransplantSettings {
         min_segment_fraction: p.min_segment_fraction,

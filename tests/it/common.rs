@@ -2,7 +2,8 @@
 #![allow(dead_code)]
 
 use nalgebra::Point3;
-use raygait::model::skeleton::{read_skeleton, Skeleton, SkeletonOptions};
+use raygait::io::skeleton::read_skeleton;
+use raygait::model::skeleton::{Skeleton, SkeletonOptions};
 use std::path::{Path, PathBuf};
 
 /// The repository root.

@@ -2,7 +2,8 @@
 
 use crate::common::shipped;
 use raygait::error::InputError;
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::io::skeleton::read_skeleton;
+use raygait::model::skeleton::SkeletonOptions;
 
 fn refuse(name: &str) -> (InputError, String) {
     let p = shipped(&format!("tests/data/bad/{name}"));
@@ -180,7 +181,7 @@ fn rows_in_any_order_give_the_same_skeleton() {
     let header = lines.remove(0);
     lines.reverse();
     let shuffled = format!("{header}\n{}\n", lines.join("\n"));
-    let rows = raygait::model::skeleton::parse_joint_table(shuffled.as_bytes(), "x.csv".as_ref())
+    let rows = raygait::io::skeleton::parse_joint_table(shuffled.as_bytes(), "x.csv".as_ref())
         .expect("parse");
     let (a, _) =
         raygait::Skeleton::from_rows(&rows, "x.csv".as_ref(), Default::default()).expect("valid");

@@ -291,7 +291,7 @@ fn skeleton_csv_round_trips_exactly() {
     for name in ["cownose", "atlantic"] {
         let skel = skeleton(name);
         let text = skel.to_csv(&["round trip".into()]);
-        let rows = raygait::model::skeleton::parse_joint_table(text.as_bytes(), "rt.csv".as_ref())
+        let rows = raygait::io::skeleton::parse_joint_table(text.as_bytes(), "rt.csv".as_ref())
             .expect("parse");
         let (back, warnings) =
             Skeleton::from_rows(&rows, "rt.csv".as_ref(), Default::default()).expect("valid");

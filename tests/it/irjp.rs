@@ -7,7 +7,8 @@ use raygait::geometry::irjp::{
     apply_pattern, interior_joints, length_change, pattern_arcs, pattern_rates, rebuild, rest_arcs,
     slide, slide_many, IrjpOptions, Pattern, RadialPath,
 };
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::io::skeleton::read_skeleton;
+use raygait::model::skeleton::SkeletonOptions;
 use raygait::solvers::rng::SplitMix64;
 use raygait::{InputError, Skeleton};
 use std::path::Path;

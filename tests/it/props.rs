@@ -117,7 +117,7 @@ proptest! {
     #[test]
     fn skeleton_written_and_read_back_is_identical(skel in skeletons()) {
         let text = skel.to_csv(&["property test".into()]);
-        let rows = raygait::model::skeleton::parse_joint_table(text.as_bytes(), Path::new("p.csv"))
+        let rows = raygait::io::skeleton::parse_joint_table(text.as_bytes(), Path::new("p.csv"))
             .expect("parse");
         let (back, warnings) = Skeleton::from_rows(&rows, Path::new("p.csv"), Default::default())
             .expect("valid");

@@ -5,9 +5,10 @@
 use crate::common::{raygait, shipped, skeleton, temp_dir};
 use nalgebra::{Point3, Rotation3, Vector3};
 use raygait::analysis::rigidity::{
-    check_files, check_radial, Align, Chain, FitStatus, PairFault, RigidityOptions,
+    check_radial, Align, Chain, FitStatus, PairFault, RigidityOptions,
 };
 use raygait::error::InputError;
+use raygait::io::rigidity::check_files;
 use raygait::model::gait::Gait;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::solvers::rng::SplitMix64;

@@ -304,7 +304,7 @@ fn the_shipped_transplant_problem_reproduces_the_study() {
     let csv = std::fs::read_to_string(out.join("transplant.csv")).expect("csv");
     assert!(csv.starts_with("# SYNTHETIC"), "{csv:.200}");
     let (back, _) =
-        raygait::model::skeleton::read_skeleton(&out.join("transplant.csv"), Default::default())
+        raygait::io::skeleton::read_skeleton(&out.join("transplant.csv"), Default::default())
             .expect("reads back");
     assert_eq!(back.radials(), 32);
 }

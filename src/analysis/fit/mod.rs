@@ -316,7 +316,8 @@ pub const BINDING_TOL: f64 = 1e-3;
 ///
 /// ```
 /// use raygait::analysis::fit::{fit_track, FitSettings};
-/// use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+/// use raygait::io::skeleton::read_skeleton;
+/// use raygait::model::skeleton::SkeletonOptions;
 /// use raygait::io::track::read_track;
 /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
 /// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;
@@ -342,7 +343,8 @@ pub fn fit_track(
 ///
 /// ```
 /// use raygait::analysis::fit::{fit_track_with, FitProgress, FitSettings};
-/// use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+/// use raygait::io::skeleton::read_skeleton;
+/// use raygait::model::skeleton::SkeletonOptions;
 /// use raygait::io::track::read_track;
 /// use std::sync::{atomic::{AtomicUsize, Ordering}, Arc};
 /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));

@@ -127,7 +127,8 @@ fn non_dominated(mut all: Vec<ParetoPoint>) -> Vec<ParetoPoint> {
 /// use raygait::analysis::maxamp::pareto_front;
 /// use raygait::analysis::maxamp::{Param, GaitSpace, MaxAmpSettings, Model, Target};
 /// use raygait::model::regions::{Limits, RegionSet};
-/// use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+/// use raygait::io::skeleton::read_skeleton;
+/// use raygait::model::skeleton::SkeletonOptions;
 /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
 /// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;
 /// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;

@@ -131,7 +131,8 @@ struct Candidate {
 /// use raygait::model::regions::Verdict;
 /// use raygait::analysis::maxamp::{Param, GaitSpace, MaxAmpSettings, Model, Target};
 /// use raygait::model::regions::{Limits, RegionSet};
-/// use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+/// use raygait::io::skeleton::read_skeleton;
+/// use raygait::model::skeleton::SkeletonOptions;
 /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
 /// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;
 /// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;
@@ -246,7 +247,8 @@ impl PointSolver<'_> {
 /// use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 /// use raygait::analysis::maxamp::{Param, GaitSpace, MaxAmpSettings, Model, Target};
 /// use raygait::model::regions::{Limits, RegionSet};
-/// use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+/// use raygait::io::skeleton::read_skeleton;
+/// use raygait::model::skeleton::SkeletonOptions;
 /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
 /// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;
 /// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;

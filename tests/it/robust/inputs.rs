@@ -7,8 +7,9 @@
 use crate::common::{raygait, shipped, temp_dir};
 use raygait::analysis::tensile::stats::{anova, welch};
 use raygait::error::InputError;
+use raygait::io::skeleton::read_skeleton;
 use raygait::io::tensile::read_record;
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use std::path::{Path, PathBuf};
 
 /// The shipped cownose skeleton with `edit` applied to each data row

@@ -6,12 +6,12 @@
 use crate::common::{raygait, shipped, skeleton, temp_dir};
 use raygait::analysis::sensitivity::sobol::{morris, saltelli_design, Factor, MorrisSettings};
 use raygait::error::{Error, InputError};
+use raygait::io::skeleton::parse_joint_table;
 use raygait::model::kinematics::{EvalOptions, Workspace};
 use raygait::model::limits::{
     check_memory, MAX_INPUT_BYTES, MAX_JOB_BYTES, MAX_JOINTS, MAX_REGIONS, MAX_SAMPLES, MAX_STEPS,
 };
 use raygait::model::regions::RegionSet;
-use raygait::model::skeleton::parse_joint_table;
 use raygait::solvers::progress::quiet;
 use std::path::Path;
 

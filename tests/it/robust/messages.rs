@@ -5,9 +5,10 @@
 
 use crate::common::{raygait, shipped, temp_dir};
 use raygait::error::{InputError, PolygonFault};
+use raygait::io::skeleton::read_skeleton;
 use raygait::io::track::read_track;
 use raygait::model::regions::RegionSet;
-use raygait::model::skeleton::{read_skeleton, SkeletonOptions};
+use raygait::model::skeleton::SkeletonOptions;
 use std::path::Path;
 
 fn with_bom(dir: &Path, name: &str, from: &Path) -> std::path::PathBuf {
