@@ -221,6 +221,16 @@ impl EnvelopeConfig {
 }
 
 /// A Table 1 gait by species name.
+///
+/// The cownose row of the paper's Table 1 (theta_max 1.45 deg, Nc 0.2,
+/// Ns 0.2, delta 0.5 deg):
+///
+/// ```
+/// use raygait::analysis::envelope::table1;
+/// let g = table1("cownose").unwrap();
+/// assert_eq!((g.theta_max_deg, g.nc, g.ns, g.delta_deg), (1.45, 0.2, 0.2, 0.5));
+/// assert!(table1("manta").is_none());
+/// ```
 pub fn table1(name: &str) -> Option<GaitDeg> {
     match name {
         "cownose" => Some(COWNOSE_TABLE1),

@@ -137,6 +137,22 @@ pub fn bessel_j0_j1_y0_y1(x: f64) -> (f64, f64, f64, f64) {
 }
 
 /// Theodorsen's C(k) = F + iG for reduced frequency k >= 0 (C(0) = 1).
+///
+/// Against the tabulated values (Theodorsen 1935; Bisplinghoff, Ashley &
+/// Halfman, table 5-1): C(0.1) = 0.8319 - 0.1723i, C(1) = 0.5394 - 0.1003i,
+/// and C tends to 1/2 as k grows:
+///
+/// ```
+/// use raygait::analysis::hydro::theodorsen::theodorsen;
+/// let near = |k: f64, f: f64, g: f64| {
+///     let c = theodorsen(k);
+///     (c.re - f).abs() < 1e-3 && (c.im - g).abs() < 1e-3
+/// };
+/// assert!(near(0.1, 0.8319, -0.1723));
+/// assert!(near(1.0, 0.5394, -0.1003));
+/// assert!(near(1e4, 0.5, 0.0));
+/// assert_eq!(theodorsen(0.0).re, 1.0);
+/// ```
 pub fn theodorsen(k: f64) -> Complex<f64> {
     if k <= 0.0 {
         return Complex::new(1.0, 0.0);

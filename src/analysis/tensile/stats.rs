@@ -77,6 +77,19 @@ pub struct Welch {
 
 /// Welch's t-test of `a` against `b`. `Err` says why it cannot be computed:
 /// fewer than two values in a sample, or no variance in either.
+///
+/// By hand for {1, 2, 3} against {4, 5, 6}: both variances 1, so the
+/// standard error is sqrt(1/3 + 1/3), t = -3 / 0.8165 = -3.674, and the
+/// Welch-Satterthwaite df is (2/3)^2 / (2 (1/3)^2 / 2) = 4:
+///
+/// ```
+/// use raygait::analysis::tensile::stats::welch;
+/// let w = welch(&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]).unwrap();
+/// assert!((w.t + 3.0 / (2.0f64 / 3.0).sqrt()).abs() < 1e-12);
+/// assert!((w.df - 4.0).abs() < 1e-12);
+/// assert!(w.p > 0.02 && w.p < 0.025); // t(4) table: 2P(T > 3.674) = 0.0213
+/// assert!(welch(&[1.0], &[2.0, 3.0]).is_err());
+/// ```
 pub fn welch(a: &[f64], b: &[f64]) -> Result<Welch, String> {
     if a.len() < 2 || b.len() < 2 {
         return Err(format!(
@@ -133,6 +146,19 @@ pub struct Anova {
 /// One-way ANOVA across `groups` (each non-empty). `Err` says why it cannot
 /// be computed: fewer than two groups, no within-group degrees of freedom,
 /// or no within-group variance.
+///
+/// By hand for {1, 2, 3} and {4, 5, 6}: grand mean 3.5, SS between
+/// 2 x 3 x 1.5^2 = 13.5, SS within 2 + 2 = 4, so F = 13.5 / (4 / 4) = 13.5,
+/// the square of Welch's t for equal sizes and variances:
+///
+/// ```
+/// use raygait::analysis::tensile::stats::anova;
+/// let a = anova(&[&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]]).unwrap();
+/// assert_eq!((a.df_between, a.df_within), (1, 4));
+/// assert!((a.ss_between - 13.5).abs() < 1e-12 && (a.ss_within - 4.0).abs() < 1e-12);
+/// assert!((a.f - 13.5).abs() < 1e-12);
+/// assert!(anova(&[&[1.0, 2.0]]).is_err());
+/// ```
 pub fn anova(groups: &[&[f64]]) -> Result<Anova, String> {
     let groups: Vec<&[f64]> = groups.iter().copied().filter(|g| !g.is_empty()).collect();
     let k = groups.len();
