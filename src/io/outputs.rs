@@ -79,6 +79,14 @@ impl OutputSet {
         &self.warnings
     }
 
+    /// The warnings as a report prints them, one `warning: ...` line each.
+    pub fn warning_lines(&self) -> Vec<String> {
+        self.warnings
+            .iter()
+            .map(|w| format!("warning: {w}"))
+            .collect()
+    }
+
     /// The folder the set is committed to (absolute, symlinks resolved).
     pub fn target(&self) -> &Path {
         &self.target

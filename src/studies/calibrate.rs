@@ -674,11 +674,7 @@ pub fn run_calibrate(
     };
     let rows = u32::try_from(fig.bars.len()).unwrap_or(u32::MAX).min(200);
     save(&fig, &out.path("robustness"), (900, 140 + 34 * rows))?;
-    let mut lines: Vec<String> = out
-        .warnings()
-        .iter()
-        .map(|w| format!("warning: {w}"))
-        .collect();
+    let mut lines = out.warning_lines();
     out.commit()?;
     if !p.title.is_empty() {
         lines.push(p.title.clone());

@@ -100,11 +100,7 @@ pub fn run_sobol(
     };
     let width = (260 + 130 * factors.len() as u32).max(640);
     save(&fig, &out.path("sobol"), (width, 480))?;
-    let mut lines: Vec<String> = out
-        .warnings()
-        .iter()
-        .map(|w| format!("warning: {w}"))
-        .collect();
+    let mut lines = out.warning_lines();
     out.commit()?;
     lines.extend([format!(
         "Sobol indices of {} ({} evaluations, N = {}, {:.0}% bootstrap intervals):",
@@ -153,11 +149,7 @@ pub fn run_morris(
         unit: unit_of(output).into(),
     };
     save(&fig, &out.path("morris"), (720, 520))?;
-    let mut lines: Vec<String> = out
-        .warnings()
-        .iter()
-        .map(|w| format!("warning: {w}"))
-        .collect();
+    let mut lines = out.warning_lines();
     out.commit()?;
     lines.extend([format!(
         "Morris effects of {} ({} evaluations, {} trajectories, {} levels), per factor range:",
@@ -238,7 +230,7 @@ pub fn run_local(
     }
     if let Some(dir) = dir {
         let out = OutputSet::open(dir)?;
-        lines.extend(out.warnings().iter().map(|w| format!("warning: {w}")));
+        lines.extend(out.warning_lines());
         out.write("local.json", json(&rep)?.as_bytes())?;
         out.write("joint_map.csv", joint_map_csv(&rep.joint_map).as_bytes())?;
         let fig = JointMapFigure {

@@ -604,11 +604,7 @@ pub fn run_findings(
     out.write("findings.json", json(&report)?.as_bytes())?;
     let md = report.markdown();
     out.write("findings.md", md.as_bytes())?;
-    let mut lines: Vec<String> = out
-        .warnings()
-        .iter()
-        .map(|w| format!("warning: {w}"))
-        .collect();
+    let mut lines = out.warning_lines();
     out.commit()?;
     if !p.title.is_empty() {
         lines.push(p.title.clone());

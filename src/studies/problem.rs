@@ -300,7 +300,7 @@ fn run_fit(lp: &LoadedProblem, p: &FitProblem) -> Result<Vec<String>> {
     let constraint = limits.as_ref().map(|limits| Constraint { limits });
     let dir = lp.file.output_dir(&p.output_dir);
     let out = OutputSet::open(&dir)?;
-    lines.extend(out.warnings().iter().map(|w| format!("warning: {w}")));
+    lines.extend(out.warning_lines());
     let outcome = fit_track(&skel, &track, constraint, &p.fit)?;
     let json = serde_json::to_string_pretty(&outcome.report)
         .map_err(|e| Error::setting("report", e.to_string()))?;
@@ -554,7 +554,7 @@ fn run_maxamp(lp: &LoadedProblem, p: &MaxampProblem) -> Result<Vec<String>> {
     };
     let dir = lp.file.output_dir(&p.output_dir);
     let out = OutputSet::open(&dir)?;
-    lines.extend(out.warnings().iter().map(|w| format!("warning: {w}")));
+    lines.extend(out.warning_lines());
     let mut goal = Goal::new(&model, p.objective, p.flow, p.steps)?;
     let result = maximize_goal(&mut goal, &space, &settings)?;
     let report = result.report(&model, &space, &settings);
@@ -675,7 +675,7 @@ fn run_simulate(lp: &LoadedProblem, p: &SimulateProblem) -> Result<Vec<String>> 
     };
     let dir = lp.file.output_dir(&p.output_dir);
     let out = OutputSet::open(&dir)?;
-    lines.extend(out.warnings().iter().map(|w| format!("warning: {w}")));
+    lines.extend(out.warning_lines());
     let mut ws = Workspace::uniform(&skel, p.steps, opts)?;
     evaluate(&skel, &mut ws, &gait)?;
     let summary = SimulateSummary::new(&skel, &ws, &gait);

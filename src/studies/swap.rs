@@ -220,7 +220,7 @@ pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
     let dir = lp.output_dir(&p.output_dir);
     let out = OutputSet::open(&dir)?;
     let mut lines = Vec::new();
-    lines.extend(out.warnings().iter().map(|w| format!("warning: {w}")));
+    lines.extend(out.warning_lines());
     if !p.title.is_empty() {
         lines.push(p.title.clone());
     }

@@ -398,11 +398,7 @@ pub fn run_transplant(
         &set,
         &out,
     )?;
-    let mut lines: Vec<String> = out
-        .warnings()
-        .iter()
-        .map(|w| format!("warning: {w}"))
-        .collect();
+    let mut lines = out.warning_lines();
     out.commit()?;
     lines.extend(transplant_lines(&report, p, dir));
     Ok((report, lines))

@@ -670,7 +670,7 @@ pub fn run_coverage(
     out.write("replicates.csv", report.replicates_csv().as_bytes())?;
     let md = report.markdown(&p.methods);
     out.write("coverage.md", md.as_bytes())?;
-    lines.extend(out.warnings().iter().map(|w| format!("warning: {w}")));
+    lines.extend(out.warning_lines());
     out.commit()?;
     if !p.title.is_empty() {
         lines.push(p.title.clone());
