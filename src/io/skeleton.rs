@@ -20,6 +20,25 @@ pub fn read_skeleton(path: &Path, opts: SkeletonOptions) -> Result<(Skeleton, Ve
     Skeleton::from_rows(&rows, path, opts)
 }
 
+/// The header lines that start a reconstruction's provenance block
+/// (written by `kind = "calibrate"`, [`crate::studies::calibrate`]).
+const PROVENANCE: [&str; 3] = ["RECONSTRUCTED:", "calibrated on:", "held out:"];
+
+/// The provenance of a reconstructed skeleton: the `# RECONSTRUCTED: ...`,
+/// `# calibrated on: ...` and `# held out: ...` lines of its leading comment
+/// block, without the `# `; empty for any other joint table.
+pub fn provenance(path: &Path) -> Result<Vec<String>> {
+    let bytes = crate::model::limits::read_file(path)?;
+    let text = String::from_utf8_lossy(&bytes);
+    Ok(text
+        .lines()
+        .map_while(|l| l.strip_prefix('#'))
+        .map(str::trim)
+        .filter(|l| PROVENANCE.iter().any(|p| l.starts_with(p)))
+        .map(String::from)
+        .collect())
+}
+
 /// Parses joint-table CSV bytes: header `radial,joint,x,y,z`, `#` comments,
 /// rows in any order. `file` labels errors.
 pub fn parse_joint_table(bytes: &[u8], file: &Path) -> Result<Vec<JointRow>> {

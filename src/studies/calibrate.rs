@@ -177,6 +177,9 @@ pub struct Robustness {
     pub se: f64,
     /// Whether it holds on the skeletons the findings file names.
     pub holds_on_files: bool,
+    /// Samples in which it holds among the best-calibrated ones (those
+    /// making the most calibration findings hold, [`Chosen::best`]).
+    pub held_among_best: usize,
 }
 
 /// The chosen sample.
@@ -192,6 +195,14 @@ pub struct Chosen {
     pub validate: BTreeMap<String, bool>,
     /// The command that writes each specimen's skeleton at this sample.
     pub commands: Vec<String>,
+    /// Evaluated samples making as many calibration findings hold as it
+    /// does: the ones the calibration cannot tell apart but by margin.
+    pub best: usize,
+    /// Of those, the samples in which every held-out finding holds.
+    pub validate_together_best: usize,
+    /// Of every evaluated sample, those in which every held-out finding
+    /// holds: the base rate the calibration is to beat.
+    pub validate_together_all: usize,
 }
 
 /// Everything the run found (`calibrate.json`).
@@ -486,15 +497,28 @@ pub fn evaluate_calibration(
             ),
         ));
     }
+    let evaluated: Vec<&Sample> = samples.iter().filter(|s| s.refused.is_none()).collect();
+    let most = evaluated
+        .iter()
+        .map(|s| s.calibrate_held)
+        .max()
+        .unwrap_or(0);
+    let best: Vec<&Sample> = evaluated
+        .iter()
+        .copied()
+        .filter(|s| s.calibrate_held == most)
+        .collect();
+    let holding = |set: &[&Sample], ids: &[String]| {
+        set.iter()
+            .filter(|s| ids.iter().all(|id| s.holds.get(id) == Some(&true)))
+            .count()
+    };
     let robustness = on_files
         .findings
         .iter()
         .map(|finding| {
-            let evaluated: Vec<&Sample> = samples.iter().filter(|s| s.refused.is_none()).collect();
-            let held = evaluated
-                .iter()
-                .filter(|s| s.holds.get(&finding.id) == Some(&true))
-                .count();
+            let one = std::slice::from_ref(&finding.id);
+            let held = holding(&evaluated, one);
             let n = evaluated.len();
             let fraction = held as f64 / n as f64;
             Robustness {
@@ -510,6 +534,7 @@ pub fn evaluate_calibration(
                 fraction,
                 se: (fraction * (1.0 - fraction) / n as f64).sqrt(),
                 holds_on_files: finding.holds,
+                held_among_best: holding(&best, one),
             }
         })
         .collect();
@@ -529,6 +554,9 @@ pub fn evaluate_calibration(
                 .iter()
                 .map(|(n, sp)| command(n, &p.boxes[n], sp))
                 .collect(),
+            best: best.len(),
+            validate_together_best: holding(&best, &p.validate),
+            validate_together_all: holding(&evaluated, &p.validate),
         }
     });
     let chosen = chosen.ok_or_else(|| bad(file, "no sample was evaluated".into()))?;
@@ -586,21 +614,22 @@ impl CalibrateReport {
         let refused = self.samples.iter().filter(|s| s.refused.is_some()).count();
         let c = &self.chosen;
         let mut out = format!(
-            "{n} samples (seed {}), {refused} refused\n\n| finding | role | holds in (of evaluated) | fraction | SE | holds on the files | holds at the chosen sample |\n|---|---|---|---|---|---|---|\n",
-            self.seed
+            "{n} samples (seed {}), {refused} refused\n\n| finding | role | holds in (of evaluated) | fraction | SE | holds among the {} best-calibrated | holds on the files | holds at the chosen sample |\n|---|---|---|---|---|---|---|---|\n",
+            self.seed, c.best
         );
         let chosen = &self.samples[c.index];
         for r in &self.robustness {
             let yes = |b: bool| if b { "yes" } else { "**no**" };
             let _ = writeln!(
                 out,
-                "| {} | {} | {} of {} | {:.3} | {:.3} | {} | {} |",
+                "| {} | {} | {} of {} | {:.3} | {:.3} | {} | {} | {} |",
                 r.id,
                 r.role,
                 r.held,
                 r.evaluated,
                 r.fraction,
                 r.se,
+                r.held_among_best,
                 yes(r.holds_on_files),
                 yes(chosen.holds.get(&r.id) == Some(&true))
             );
@@ -625,11 +654,20 @@ impl CalibrateReport {
         }
         let held = c.validate.values().filter(|&&h| h).count();
         let _ = writeln!(out, "held out: {held} of {} hold there", c.validate.len());
+
         for (id, h) in &c.validate {
             let _ = writeln!(
                 out,
                 "  {id}: {}",
                 if *h { "holds" } else { "does not hold" }
+            );
+        }
+        if !c.validate.is_empty() {
+            let evaluated = self.robustness.first().map_or(0, |r| r.evaluated);
+            let _ = writeln!(
+                out,
+                "every held-out finding together: in {} of the {} best-calibrated samples ({} calibration findings hold), against {} of all {evaluated}",
+                c.validate_together_best, c.best, c.calibrate_held, c.validate_together_all
             );
         }
         let _ = writeln!(out, "remake the chosen skeletons with:");
@@ -640,9 +678,58 @@ impl CalibrateReport {
     }
 }
 
+/// The chosen sample's skeleton of each boxed specimen, as `<name>.csv`
+/// text: the synthetic header with every generator parameter, then the
+/// `RECONSTRUCTED` block naming the sample, the findings it was calibrated
+/// on and the held-out ones with their outcome there.
+fn reconstructed(
+    file: &ProblemFile,
+    p: &CalibrateProblem,
+    report: &CalibrateReport,
+) -> Result<Vec<(String, String)>> {
+    let c = &report.chosen;
+    let s = &report.samples[c.index];
+    let x: Vec<f64> = report.dims.iter().map(|d| s.parameters[&d.key()]).collect();
+    let margin = s.worst_margin.map_or("none".into(), |m| format!("{m:.4}"));
+    let held_out: Vec<String> = c
+        .validate
+        .iter()
+        .map(|(id, h)| format!("{id} ({})", if *h { "holds" } else { "does not hold" }))
+        .collect();
+    let mut files = Vec::new();
+    for ((name, sp), cmd) in synth_params(p, &report.dims, &x).iter().zip(&c.commands) {
+        let skel = generate(sp)?;
+        let remake = format!(
+            "raygait run {} (it writes {name}.csv to its output folder)",
+            file.path.display()
+        );
+        let mut header = crate::synth::skeleton::header(sp, name, &remake);
+        header.extend([
+            format!(
+                "RECONSTRUCTED by `raygait run {}`: the generator parameters are its sample {} of {} (seed {}), the one making the most calibration findings hold ({} of {}, worst margin {margin}).",
+                file.path.display(),
+                c.index,
+                report.samples.len(),
+                report.seed,
+                c.calibrate_held,
+                c.calibrate_total
+            ),
+            format!("calibrated on: {}", p.calibrate.join(", ")),
+            format!(
+                "held out: {}",
+                if held_out.is_empty() { "none".into() } else { held_out.join(", ") }
+            ),
+            format!("The same joints under a plain synthetic header: {cmd}"),
+        ]);
+        files.push((format!("{name}.csv"), skel.to_csv(&header)));
+    }
+    Ok(files)
+}
+
 /// Runs the calibration: writes `calibrate.json`, `samples.csv`,
-/// `calibrate.md` and the `robustness` figure (`.svg`, `.png`) to the
-/// output folder; returns the lines to show.
+/// `calibrate.md`, the `robustness` figure (`.svg`, `.png`) and the chosen
+/// sample's skeletons (`<specimen>.csv`) to the output folder; returns the
+/// lines to show.
 pub fn run_calibrate(
     file: &ProblemFile,
     p: &CalibrateProblem,
@@ -655,6 +742,9 @@ pub fn run_calibrate(
     out.write("samples.csv", report.csv().as_bytes())?;
     let md = report.markdown();
     out.write("calibrate.md", md.as_bytes())?;
+    for (name, text) in reconstructed(file, p, &report)? {
+        out.write(name, text.as_bytes())?;
+    }
     let fig = FractionsFigure {
         title: if p.title.is_empty() { "Robustness of the findings".into() } else { p.title.clone() },
         subtitle: format!(

@@ -18,6 +18,7 @@
 
 use crate::error::{Error, InputError, Result};
 use crate::io::report::{csv_field, links_csv_with_regions};
+use crate::io::skeleton::provenance;
 use crate::io::OutputSet;
 use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
@@ -226,9 +227,13 @@ pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
     }
     let mut rows = Vec::new();
     let mut maps = Vec::new();
+    let mut specimens = String::new();
     for sk in &p.skeletons {
         let (skel, warnings) = lp.skeleton("skeleton", &sk.skeleton, sk.max_rest_z)?;
         lines.extend(warnings);
+        for line in provenance(&lp.resolve(&sk.skeleton))? {
+            let _ = writeln!(specimens, "- {} skeleton: {line}", sk.name);
+        }
         let set_path = lp.resolve(&sk.regions);
         if !set_path.is_file() {
             return Err(Error::input(
@@ -283,7 +288,13 @@ pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
         map.save(&out.path(stem))?;
     }
     out.write("swap.csv", swap_csv(&rows).as_bytes())?;
-    let md = swap_markdown(&rows, p.level);
+    let mut md = swap_markdown(&rows, p.level);
+    if !specimens.is_empty() {
+        let _ = write!(
+            md,
+            "\nThe specimens, from their files' headers:\n{specimens}"
+        );
+    }
     out.write("swap.md", md.as_bytes())?;
     out.commit()?;
     lines.push(md);

@@ -39,7 +39,7 @@ pub fn synth_pair() -> Result<Vec<(String, String)>> {
     let common = |what: &str| -> String {
         [
             format!("SYNTHETIC {what} CT scan of cownose radials {list}: not CT data. Made by raygait"),
-            "(src/rigidity.rs, synth_pair) from the synthetic skeleton data/skeletons/cownose.csv"
+            "(src/synth/rigidity.rs, synth_pair) from the synthetic skeleton data/skeletons/legacy_cownose.csv"
                 .into(),
             format!(
                 "(generator preset cownose), with Gaussian digitizing noise of SD {noise} mm on every coordinate."
