@@ -173,10 +173,21 @@ fn base(command: &str) -> Option<Vec<&'static str>> {
     Some(v)
 }
 
+/// The folder the probes run in: a probe whose value clap takes as a path
+/// (`--out=abc`) runs the command, which must not write into the checkout.
+fn probe_dir() -> &'static Path {
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| temp_dir("cli-props-probe"))
+}
+
 fn output(args: &[&str]) -> (i32, String, String) {
+    output_in(args, &root())
+}
+
+fn output_in(args: &[&str], cwd: &Path) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_raygait"))
         .args(args)
-        .current_dir(root())
+        .current_dir(cwd)
         .output()
         .expect("run raygait");
     (
@@ -251,7 +262,7 @@ fn numeric_flags(path: &[String]) -> Vec<String> {
             let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
             let probe = format!("{f}=abc");
             args.push(&probe);
-            let (code, _, err) = output(&args);
+            let (code, _, err) = output_in(&args, probe_dir());
             code == 2 && err.contains("invalid value 'abc'") && !err.contains("possible values")
         })
         .collect()
@@ -436,6 +447,10 @@ fn every_numeric_flag_survives_a_sample_of_hostile_values() {
         ]
     });
     assert!(cases.len() > 300, "{} cases: flags found", cases.len());
+    assert!(
+        !root().join("abc").exists(),
+        "a probe wrote into the checkout"
+    );
     run_all(&cases, &dir);
 }
 
