@@ -62,12 +62,13 @@ fn largest_theta_matches_a_dense_scan() {
         ("cownose", [1.3, 0.7, 0.0], None),
         ("cownose", [0.2, 0.2, 0.0], Some(0.5 / 1.45)),
         ("atlantic", [1.2, 0.0, 0.0], Some(2.0 / 2.2)),
-        // Feasible up to the bound, the margin curls over: the amplitude
-        // peaks inside the interval.
+        // On the first-wave Atlantic skeleton: feasible up to the bound,
+        // the margin curls over, so the amplitude peaks inside the interval.
         ("atlantic", [0.0, 0.5, 0.0], None),
     ];
-    for (name, [nc, ns, delta_deg], ratio) in cases {
-        let skel = skeleton(name);
+    let every = cases.iter().flat_map(|&c| [("", c), ("legacy_", c)]);
+    for (prefix, (name, [nc, ns, delta_deg], ratio)) in every {
+        let skel = skeleton(&format!("{prefix}{name}"));
         let set = regions(name);
         let limits = Limits::new(&skel, &set, 0.0).unwrap();
         let model = Model::new(&skel, &limits, Target::Tip).unwrap();
@@ -94,7 +95,7 @@ fn largest_theta_matches_a_dense_scan() {
         xt[0] = got.theta_max;
         evaluate(&skel, &mut ws, &sp.gait(&xt)).unwrap();
         assert!(model.worst_link(&ws).1 <= 1.0);
-        if name == "atlantic" && ratio.is_none() {
+        if prefix == "legacy_" && name == "atlantic" && ratio.is_none() {
             assert!(
                 got.best_theta < got.theta_max - 0.5f64.to_radians(),
                 "the amplitude peaks inside the interval"
@@ -155,8 +156,9 @@ fn brute_1d(model: &Model, sp: &GaitSpace, p: Param, lo: f64, hi: f64, n: usize)
 
 #[test]
 fn maximize_matches_a_brute_force_scan_over_ns() {
-    // The optimum is a vertex where two links' limits cross (ns near 0.09).
-    let skel = skeleton("cownose");
+    // On the first-wave cownose skeleton the optimum is a vertex where two
+    // regions' limits cross (ns near 0.09).
+    let skel = skeleton("legacy_cownose");
     let set = regions("cownose");
     let limits = Limits::new(&skel, &set, 0.0).unwrap();
     let model = Model::new(&skel, &limits, Target::Tip).unwrap();
@@ -221,7 +223,9 @@ fn maximize_matches_a_brute_force_scan_with_delta_tied_at_a_station() {
 
 #[test]
 fn maximize_with_delta_free_keeps_it_at_zero() {
-    // A static curl only adds strain: the largest flap has delta = 0.
+    // A static curl only adds strain: the largest flap has delta = 0. On
+    // this skeleton the SQP stalls at a kink just outside the limits and
+    // the theta_max polish puts it on them: a solved, feasible answer.
     let skel = skeleton("cownose");
     let set = regions("cownose");
     let limits = Limits::new(&skel, &set, 0.0).unwrap();

@@ -351,7 +351,8 @@ impl MaxAmpSettings {
 pub enum Status {
     /// The maximum was found to the stated tolerance.
     Solved,
-    /// An iteration limit came first; the answer is the best feasible gait found.
+    /// An iteration limit came first, or (theta_max fixed) the SQP stalled
+    /// just outside the limits; the answer is the best feasible gait found.
     MaxIterations,
     /// No gait within the bounds satisfies the limits (for theta_max alone:
     /// not even its lower bound).

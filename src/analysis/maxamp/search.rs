@@ -415,7 +415,7 @@ fn refine(
                 }
             }
         }
-        let (pick, status) = pick(seed, polished, run.status);
+        let (pick, status) = pick(seed, polished, run.status, points.theta_free);
         if best.as_ref().is_none_or(|b| beats(&pick, &b.0)) {
             best = Some((pick, status));
         }
@@ -424,17 +424,28 @@ fn refine(
 }
 
 /// The seed itself is feasible; the SQP answer (`polished`) replaces it
-/// only when it does better. The status is the SQP's for a feasible pick.
-fn pick(seed: &Candidate, polished: Candidate, run: SqpStatus) -> (Candidate, Status) {
+/// only when it does better. The status is the SQP's for a feasible pick,
+/// but for a run that stalled just outside the limits (`Infeasible`, a
+/// kink of the max-type constraint): with theta_max free the polish
+/// re-solves theta_max onto the limits, so that stationary point is
+/// `Solved`; otherwise the pick is the best feasible gait found
+/// (`MaxIterations`). A feasible answer is never called infeasible.
+fn pick(
+    seed: &Candidate,
+    polished: Candidate,
+    run: SqpStatus,
+    theta_free: bool,
+) -> (Candidate, Status) {
     let pick = if polished.feasible && (polished.value >= seed.value || !seed.feasible) {
         polished
     } else {
         *seed
     };
-    let status = if pick.feasible {
-        Status::from(run)
-    } else {
-        Status::Infeasible
+    let status = match (pick.feasible, run) {
+        (false, _) => Status::Infeasible,
+        (true, SqpStatus::Infeasible) if theta_free => Status::Solved,
+        (true, SqpStatus::Infeasible) => Status::MaxIterations,
+        (true, run) => Status::from(run),
     };
     (pick, status)
 }
