@@ -22,9 +22,9 @@ pub fn read_skeleton(path: &Path, opts: SkeletonOptions) -> Result<(Skeleton, Ve
 
 /// The header lines that start a reconstruction's provenance block
 /// (written by `kind = "calibrate"`, [`crate::studies::calibrate`]).
-const PROVENANCE: [&str; 3] = ["RECONSTRUCTED:", "calibrated on:", "held out:"];
+const PROVENANCE: [&str; 3] = ["RECONSTRUCTED ", "calibrated on:", "held out:"];
 
-/// The provenance of a reconstructed skeleton: the `# RECONSTRUCTED: ...`,
+/// The provenance of a reconstructed skeleton: the `# RECONSTRUCTED by ...`,
 /// `# calibrated on: ...` and `# held out: ...` lines of its leading comment
 /// block, without the `# `; empty for any other joint table.
 pub fn provenance(path: &Path) -> Result<Vec<String>> {

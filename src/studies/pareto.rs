@@ -3,7 +3,8 @@
 //! (`pareto.csv`, `pareto.json`) and a figure (`pareto.svg`, `pareto.png`),
 //! with the species' Table 1 gait (Russo et al. 2015) estimated at the same
 //! flow and marked, only when the skeleton is that species' shipped one
-//! (the generator's preset, which `data/skeletons/` holds byte for byte).
+//! (the reconstructed specimen in `data/skeletons/`, or the first-wave
+//! preset in `data/skeletons/legacy_*`).
 
 use crate::analysis::envelope::table1;
 use crate::analysis::hydro::{estimate, HydroSettings, HydroWorkspace};
@@ -21,7 +22,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The shipped species whose skeleton `skel` is (its rest joints within
-/// 1e-6 mm of the generator's preset), if any.
+/// 1e-6 mm of the reconstructed specimen's or the first-wave preset's),
+/// if any.
 pub fn shipped_species(skel: &Skeleton) -> Option<&'static str> {
     let same = |other: &Skeleton| {
         other.radials() == skel.radials()
@@ -31,7 +33,9 @@ pub fn shipped_species(skel: &Skeleton) -> Option<&'static str> {
             })
     };
     [
+        ("cownose", SynthParams::reconstructed_cownose()),
         ("cownose", SynthParams::cownose()),
+        ("atlantic", SynthParams::reconstructed_atlantic()),
         ("atlantic", SynthParams::atlantic()),
     ]
     .into_iter()

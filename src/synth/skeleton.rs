@@ -108,6 +108,34 @@ impl SynthParams {
         }
     }
 
+    /// The reconstructed cownose specimen shipped as
+    /// `data/skeletons/cownose.csv`: the preset with the generator
+    /// parameters of sample 933 of `problems/paper/reconstruct.toml` (the
+    /// test `the_shipped_skeletons_are_what_the_reconstruction_writes`
+    /// remakes the file from that run, and another test these joints).
+    pub fn reconstructed_cownose() -> Self {
+        SynthParams {
+            root_x: 34.187421311772546,
+            tip_v: 0.5565055373957667,
+            segment_length: 11.63994626372062,
+            irjp_alpha_deg: 20.890292482354024,
+            irjp_gamma: -0.33522858896289304,
+            ..Self::cownose()
+        }
+    }
+
+    /// The reconstructed Atlantic specimen shipped as
+    /// `data/skeletons/atlantic.csv` (see [`SynthParams::reconstructed_cownose`]).
+    pub fn reconstructed_atlantic() -> Self {
+        SynthParams {
+            root_x: 32.652555101712665,
+            segment_length: 14.26348605837492,
+            irjp_alpha_deg: 0.19502491330898764,
+            irjp_gamma: 0.12448447855318351,
+            ..Self::atlantic()
+        }
+    }
+
     fn check(&self) -> Result<()> {
         let pos = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {

@@ -208,6 +208,96 @@ fn calibrate_fractions_and_choice_match_a_direct_run_on_each_sampled_skeleton() 
     }
     let margin = report["samples"][best]["worst_margin"].as_f64().expect("m");
     assert!((margin - score(&runs[best]).1).abs() < 1e-9);
+    // The best-calibrated set and the held-out base rate, counted directly.
+    let most = runs.iter().map(|r| score(r).0).max().expect("runs");
+    let top: Vec<&BTreeMap<String, (bool, f64)>> =
+        runs.iter().filter(|r| score(r).0 == most).collect();
+    assert_eq!(chosen["best"].as_u64(), Some(top.len() as u64));
+    for r in rob {
+        let id = r["id"].as_str().expect("id");
+        let among = top.iter().filter(|run| run[id].0).count();
+        assert_eq!(r["held_among_best"].as_u64(), Some(among as u64), "{id}");
+    }
+    let together = |set: &[&BTreeMap<String, (bool, f64)>]| {
+        set.iter()
+            .filter(|run| validate.iter().all(|id| run[*id].0))
+            .count() as u64
+    };
+    let all: Vec<&BTreeMap<String, (bool, f64)>> = runs.iter().collect();
+    assert_eq!(
+        chosen["validate_together_best"].as_u64(),
+        Some(together(&top))
+    );
+    assert_eq!(
+        chosen["validate_together_all"].as_u64(),
+        Some(together(&all))
+    );
+    // The chosen skeleton is written, with its provenance, and its joints
+    // are the ones `skeleton synth` makes at that sample.
+    let written = std::fs::read_to_string(dir.join("out/atlantic.csv")).expect("written");
+    assert!(written.starts_with("# SYNTHETIC skeleton `atlantic`"));
+    assert!(
+        written.contains(&format!("its sample {best} of 4 (seed 7)")),
+        "{written}"
+    );
+    assert!(written.contains(&format!("# calibrated on: {}", CALIBRATE.join(", "))));
+    let joints = |t: &str| {
+        t.lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let direct_file =
+        std::fs::read_to_string(dir.join(format!("atlantic_{best}.csv"))).expect("direct");
+    assert_eq!(joints(&written), joints(&direct_file));
+}
+
+/// The shipped default skeletons are byte for byte what
+/// `problems/paper/reconstruct.toml` writes, run as its header says, and
+/// the plain `skeleton synth` line in their header makes the same joints.
+#[test]
+fn the_shipped_skeletons_are_what_the_reconstruction_writes() {
+    let dir = temp_dir("reconstruct");
+    for d in ["data", "problems"] {
+        crate::common::copy_tree(&shipped(d), &dir.join(d));
+    }
+    let (code, stdout, stderr) = raygait(&["run", "problems/paper/reconstruct.toml"], Some(&dir));
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("held out: 4 of 4 hold there"), "{stdout}");
+    for name in ["cownose", "atlantic"] {
+        let made =
+            std::fs::read_to_string(dir.join(format!("out/reconstruct/{name}.csv"))).expect("made");
+        let ours = std::fs::read_to_string(shipped(&format!("data/skeletons/{name}.csv")))
+            .expect("shipped");
+        assert!(
+            made == ours,
+            "data/skeletons/{name}.csv differs from what the reconstruction writes"
+        );
+        let line = ours
+            .lines()
+            .find_map(|l| {
+                l.strip_prefix("# The same joints under a plain synthetic header: raygait ")
+            })
+            .expect("the plain synth line");
+        let plain = dir.join(format!("plain_{name}.csv"));
+        let mut args: Vec<String> = line.split_whitespace().map(String::from).collect();
+        let at = args
+            .iter()
+            .position(|a| a == "--out-file")
+            .expect("--out-file");
+        args[at + 1] = plain.display().to_string();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, _, stderr) = raygait(&args, None);
+        assert_eq!(code, 0, "{stderr}");
+        let rows = |t: &str| {
+            t.lines()
+                .filter(|l| !l.starts_with('#'))
+                .map(String::from)
+                .collect::<Vec<_>>()
+        };
+        let plain = std::fs::read_to_string(&plain).expect("plain");
+        assert_eq!(rows(&plain), rows(&ours), "{name}");
+    }
 }
 
 #[test]
@@ -282,4 +372,25 @@ fn calibrate_refuses_a_findings_file_of_another_kind() {
         stderr.contains("findings.toml") && stderr.contains("swap"),
         "{stderr}"
     );
+}
+
+/// The library's reconstructed parameter sets make the shipped joints, and
+/// each shipped skeleton, reconstructed or first-wave, is recognized as its
+/// species (for the Table 1 mark of `hydro pareto`).
+#[test]
+fn the_reconstructed_parameters_make_the_shipped_skeletons() {
+    use raygait::studies::pareto::shipped_species;
+    use raygait::synth::skeleton::{generate, SynthParams};
+    let cases = [
+        ("cownose", SynthParams::reconstructed_cownose()),
+        ("atlantic", SynthParams::reconstructed_atlantic()),
+    ];
+    for (name, params) in cases {
+        let made = generate(&params).expect("generate");
+        assert_eq!(made, crate::common::skeleton(name), "{name}");
+        assert_eq!(shipped_species(&made), Some(name));
+        let legacy = crate::common::skeleton(&format!("legacy_{name}"));
+        assert_eq!(shipped_species(&legacy), Some(name));
+        assert_ne!(legacy, made);
+    }
 }

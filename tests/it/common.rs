@@ -53,3 +53,45 @@ pub fn raygait(args: &[&str], cwd: Option<&Path>) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// Copies the folder `from` to `to`, recursively.
+pub fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).expect("mkdir");
+    for e in std::fs::read_dir(from).expect("read dir") {
+        let e = e.expect("entry");
+        let target = to.join(e.file_name());
+        if e.file_type().expect("type").is_dir() {
+            copy_tree(&e.path(), &target);
+        } else {
+            std::fs::copy(e.path(), &target).expect("copy");
+        }
+    }
+}
+
+/// A folder holding `data/skeletons/cownose.csv` and
+/// `data/regions/cownose.toml` as the first wave shipped them: the legacy
+/// skeleton, whose header named its old name and path, under that name. Runs
+/// recorded before the reconstruction (tests/data/envelope_v1) remake in it
+/// byte for byte.
+pub fn first_wave_cownose(name: &str) -> PathBuf {
+    let dir = temp_dir(name);
+    std::fs::create_dir_all(dir.join("data/skeletons")).expect("dir");
+    std::fs::create_dir_all(dir.join("data/regions")).expect("dir");
+    let legacy =
+        std::fs::read_to_string(shipped("data/skeletons/legacy_cownose.csv")).expect("legacy");
+    let was = legacy
+        .replacen("skeleton `legacy_cownose`", "skeleton `cownose`", 1)
+        .replacen(
+            "--out-file data/skeletons/legacy_cownose.csv",
+            "--out-file data/skeletons/cownose.csv",
+            1,
+        );
+    assert_ne!(was, legacy, "the legacy header names its remake path");
+    std::fs::write(dir.join("data/skeletons/cownose.csv"), was).expect("skeleton");
+    std::fs::copy(
+        shipped("data/regions/cownose.toml"),
+        dir.join("data/regions/cownose.toml"),
+    )
+    .expect("regions");
+    dir
+}

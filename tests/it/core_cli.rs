@@ -33,8 +33,9 @@ fn simulate_json_carries_the_contract_keys() {
     );
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("one JSON object");
-    assert_eq!(v["radials"], 32);
-    assert_eq!(v["max_segments"], 26);
+    let skel = crate::common::skeleton("cownose");
+    assert_eq!(v["radials"], skel.radials());
+    assert_eq!(v["max_segments"], skel.max_segments());
     assert!(v["links"].as_u64().expect("links") > 300);
     let peak = v["peak_strain"].as_f64().expect("peak_strain");
     assert!(peak > 0.0 && peak < 1.0);
@@ -94,10 +95,10 @@ fn usage_errors_exit_2() {
 }
 
 #[test]
-fn skeleton_synth_regenerates_the_shipped_files_byte_for_byte() {
+fn skeleton_synth_regenerates_the_legacy_files_byte_for_byte() {
     let dir = temp_dir("synth");
     for name in ["cownose", "atlantic"] {
-        let rel = format!("data/skeletons/{name}.csv");
+        let rel = format!("data/skeletons/legacy_{name}.csv");
         let (code, _, err) = raygait(
             &["skeleton", "synth", "--preset", name, "--out-file", &rel],
             Some(&dir),

@@ -302,11 +302,17 @@ fn skeleton_csv_round_trips_exactly() {
 
 #[test]
 fn synthetic_skeletons_match_the_published_dimensions() {
-    let c = skeleton("cownose");
-    assert_eq!((c.span(), c.chord()), (279.0, 344.0));
-    let a = skeleton("atlantic");
-    assert!((a.span() - 162.0).abs() < 1e-9 && (a.chord() - 343.0).abs() < 1e-9);
-    for s in [&c, &a] {
+    // The reconstructed specimens and the first-wave (legacy) ones share
+    // the published span and chord; the segment count is not published.
+    for prefix in ["", "legacy_"] {
+        let c = skeleton(&format!("{prefix}cownose"));
+        assert_eq!((c.span(), c.chord()), (279.0, 344.0));
+        let a = skeleton(&format!("{prefix}atlantic"));
+        assert!((a.span() - 162.0).abs() < 1e-9 && (a.chord() - 343.0).abs() < 1e-9);
+        assert_eq!((c.radials(), a.radials()), (32, 32));
+    }
+    let c = skeleton("legacy_cownose");
+    for s in [&c, &skeleton("legacy_atlantic")] {
         assert!(
             (20..=30).contains(&s.max_segments()),
             "S = {}",

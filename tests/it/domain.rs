@@ -138,8 +138,8 @@ fn the_margin_curl_warning_starts_past_ninety_degrees() {
 
 #[test]
 fn a_gait_that_folds_the_fin_over_itself_is_warned_about_and_a_physical_one_is_not() {
-    // The cownose has S = 26 segments: theta_max 4 deg curls the margin
-    // 26 * 4 = 104 deg, past 90; the Table 1 gait curls it 26 * 1.95 = 51 deg.
+    // The cownose has S = 25 segments: theta_max 4 deg curls the margin
+    // S * 4 = 100 deg, past 90; the Table 1 gait curls it S * 1.95 = 49 deg.
     let run = |theta: &str, delta: &str| {
         raygait(
             &[
@@ -160,7 +160,13 @@ fn a_gait_that_folds_the_fin_over_itself_is_warned_about_and_a_physical_one_is_n
     };
     let (code, out, err) = run("4", "0");
     assert_eq!(code, 0, "{out}{err}");
-    assert!(err.contains("warning: the margin curls 104 deg"), "{err}");
+    assert!(
+        err.contains(&format!(
+            "warning: the margin curls {} deg",
+            4 * skeleton("cownose").max_segments()
+        )),
+        "{err}"
+    );
     let (code, out, err) = run("1.45", "0.5");
     assert_eq!(code, 0, "{out}{err}");
     assert!(!err.contains("curls"), "{err}");
@@ -186,17 +192,24 @@ fn a_gait_that_folds_the_fin_over_itself_is_warned_about_and_a_physical_one_is_n
         None,
     );
     assert_eq!(code, 0, "{out}{err}");
-    assert!(err.contains("warning: the margin curls 104 deg"), "{err}");
+    assert!(
+        err.contains(&format!(
+            "warning: the margin curls {} deg",
+            4 * skeleton("cownose").max_segments()
+        )),
+        "{err}"
+    );
 }
 
 #[test]
 fn envelope_and_maxamp_say_when_their_best_gait_curls_past_90_degrees() {
+    // On the first-wave cownose skeleton, where these gaits curl.
     let (sk, rg) = (
-        crate::common::shipped("data/skeletons/cownose.csv"),
+        crate::common::shipped("data/skeletons/legacy_cownose.csv"),
         crate::common::shipped("data/regions/cownose.toml"),
     );
     let (sk, rg) = (sk.display().to_string(), rg.display().to_string());
-    let s = skeleton("cownose").max_segments() as f64;
+    let s = skeleton("legacy_cownose").max_segments() as f64;
     // Low wave numbers and limits raised by two SDs (level -2) let
     // theta_max grow until S*(theta_max + |delta|) passes 90 deg; the
     // Table 1 wave numbers at level 0 keep it inside.
@@ -295,12 +308,18 @@ fn sensitivity_commands_warn_when_their_gaits_fold_the_fin() {
     };
     let (code, out, err) = local("4");
     assert_eq!(code, 0, "{out}{err}");
-    assert!(err.contains("warning: the margin curls 104 deg"), "{err}");
+    assert!(
+        err.contains(&format!(
+            "warning: the margin curls {} deg",
+            4 * skeleton("cownose").max_segments()
+        )),
+        "{err}"
+    );
     let (code, out, err) = local("1.45");
     assert_eq!(code, 0, "{out}{err}");
     assert!(!err.contains("curls"), "{err}");
     // A Morris study warns for the widest gait of its ranges: theta_max up
-    // to 4 deg with delta 0 curls the cownose margin 26 * 4 = 104 deg.
+    // to 4 deg with delta 0 curls the cownose margin S * 4 = 100 deg.
     let out_dir = dir.join("morris");
     let (code, out, err) = raygait(
         &[
@@ -322,5 +341,11 @@ fn sensitivity_commands_warn_when_their_gaits_fold_the_fin() {
         None,
     );
     assert_eq!(code, 0, "{out}{err}");
-    assert!(err.contains("warning: the margin curls 104 deg"), "{err}");
+    assert!(
+        err.contains(&format!(
+            "warning: the margin curls {} deg",
+            4 * skeleton("cownose").max_segments()
+        )),
+        "{err}"
+    );
 }

@@ -194,7 +194,7 @@ fn default_envelope_is_byte_identical_to_one_written_before_objectives() {
         a
     };
     let old = shipped("tests/data/envelope_v1");
-    let dir = temp_dir("env-default-unchanged");
+    let dir = crate::common::first_wave_cownose("env-default-unchanged");
     for (name, extra) in [
         ("default", &[][..]),
         ("explicit", &["--objective", "amplitude"]),
@@ -202,7 +202,7 @@ fn default_envelope_is_byte_identical_to_one_written_before_objectives() {
         let out = dir.join(name).display().to_string();
         let a = args(&out, extra);
         let a: Vec<&str> = a.iter().map(String::as_str).collect();
-        let (code, _, err) = raygait(&a, None);
+        let (code, _, err) = raygait(&a, Some(&dir));
         assert_eq!(code, 0, "{err}");
         for f in ["envelope.json", "envelope.csv"] {
             let (new, was) = (

@@ -158,23 +158,14 @@ fn a_condition_never_holds_on_a_value_that_is_not_finite() {
     assert!(c(Op::AtLeast).holds(2.0) && !c(Op::AtMost).holds(2.0));
 }
 
-/// The shipped findings on the shipped synthetic data. They agree with the
-/// paper except on the Atlantic skeleton under its own inputs (over its
-/// limit, the peak toward the leading edge) and the transplant (reversed
-/// under both readings of figure 11). This guards that state: when the
-/// specimens are reconstructed (issue #15), every finding must hold and
-/// `CONTRADICTED` becomes empty.
-#[test]
-fn the_shipped_findings_hold_except_where_the_shipped_data_contradict_the_paper() {
-    const CONTRADICTED: [&str; 4] = [
-        "atlantic_own_inputs",
-        "transplant_amplitude",
-        "transplant_instant",
-        "transplant_part2",
-    ];
-    let dir = temp_dir("findings-shipped");
+/// The shipped findings file run with its skeletons renamed by `prefix`
+/// (`""`: the reconstructed specimens; `"legacy_"`: the first wave); the
+/// findings of its `--json` report.
+fn shipped_findings(prefix: &str) -> Vec<serde_json::Value> {
+    let dir = temp_dir(&format!("findings-shipped-{prefix}"));
     let text = std::fs::read_to_string(shipped("problems/paper/findings.toml")).expect("problem");
     let text = text
+        .replace("skeletons/", &format!("skeletons/{prefix}"))
         .replace("../../data/", &format!("{}/", shipped("data").display()))
         .replace("../../out/findings", &dir.join("out").display().to_string());
     let problem = dir.join("findings.toml");
@@ -182,14 +173,36 @@ fn the_shipped_findings_hold_except_where_the_shipped_data_contradict_the_paper(
     let (code, stdout, stderr) = raygait(&["run", problem.to_str().expect("path"), "--json"], None);
     assert_eq!(code, 0, "{stderr}");
     let v: serde_json::Value = serde_json::from_str(&stdout).expect("json");
-    let f = v["findings"].as_array().expect("findings");
-    let failing: BTreeSet<&str> = f
-        .iter()
+    let f = v["findings"].as_array().expect("findings").clone();
+    assert_eq!(f.len(), 12);
+    f
+}
+
+fn failing(f: &[serde_json::Value]) -> BTreeSet<&str> {
+    f.iter()
         .filter(|x| x["holds"] == false)
         .map(|x| x["id"].as_str().expect("id"))
-        .collect();
-    assert_eq!(failing, CONTRADICTED.into_iter().collect(), "{stdout}");
-    assert_eq!(f.len(), 12);
+        .collect()
+}
+
+/// On the reconstructed specimens (`problems/paper/reconstruct.toml`)
+/// every finding holds but `transplant_part2`, which holds in none of the
+/// 1024 sampled anatomies (docs/replication.md); on the first-wave
+/// specimens four failed.
+#[test]
+fn every_shipped_finding_holds_on_the_reconstructed_specimens_but_part_2_of_figure_11() {
+    let f = shipped_findings("");
+    assert_eq!(failing(&f), BTreeSet::from(["transplant_part2"]), "{f:?}");
+    let legacy = shipped_findings("legacy_");
+    assert_eq!(
+        failing(&legacy),
+        BTreeSet::from([
+            "atlantic_own_inputs",
+            "transplant_amplitude",
+            "transplant_instant",
+            "transplant_part2",
+        ])
+    );
     let by_id = |id: &str| f.iter().find(|x| x["id"] == id).expect(id);
     let target = by_id("transplant_amplitude")["measured"]["target_mm"]
         .as_f64()

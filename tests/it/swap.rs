@@ -38,7 +38,48 @@ fn swap_study_writes_its_table_and_a_strain_map_per_run() {
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 4, "two skeletons times two inputs");
     let md = std::fs::read_to_string(out_dir.join("swap.md")).expect("swap.md");
-    assert_eq!(md.lines().count(), 2 + 4);
+    // The table, then each reconstructed skeleton's provenance as its
+    // file's header gives it (the first-wave skeletons have none).
+    let mut provenance = vec![
+        String::new(),
+        "The specimens, from their files' headers:".to_string(),
+    ];
+    for sk in ["cownose", "atlantic"] {
+        let text = std::fs::read_to_string(shipped(&format!("data/skeletons/{sk}.csv")))
+            .expect("skeleton");
+        let from_header: Vec<String> = text
+            .lines()
+            .filter_map(|l| l.strip_prefix("# "))
+            .filter(|l| {
+                ["RECONSTRUCTED", "calibrated on:", "held out:"]
+                    .iter()
+                    .any(|p| l.starts_with(p))
+            })
+            .map(|l| format!("- {sk} skeleton: {l}"))
+            .collect();
+        assert_eq!(from_header.len(), 3, "{sk}");
+        provenance.extend(from_header);
+    }
+    let md_lines: Vec<&str> = md.lines().collect();
+    assert_eq!(md_lines.len(), 2 + 4 + provenance.len(), "{md}");
+    assert_eq!(
+        md_lines[6..],
+        provenance.iter().map(String::as_str).collect::<Vec<_>>()[..]
+    );
+    let legacy = dir.join("legacy.toml");
+    let text = problem_text(4, "")
+        .replace("skeletons/cownose", "skeletons/legacy_cownose")
+        .replace("skeletons/atlantic", "skeletons/legacy_atlantic")
+        .replace("output_dir = \"out\"", "output_dir = \"out-legacy\"");
+    std::fs::write(&legacy, text).expect("write problem");
+    let (code, _, err) = raygait(&["run", legacy.to_str().unwrap()], None);
+    assert_eq!(code, 0, "{err}");
+    let md_legacy = std::fs::read_to_string(dir.join("out-legacy/swap.md")).expect("swap.md");
+    assert_eq!(
+        md_legacy.lines().count(),
+        2 + 4,
+        "no provenance: {md_legacy}"
+    );
     assert!(
         md.contains("about 34% of the fin over"),
         "the paper's figure is beside ours"

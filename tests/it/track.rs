@@ -282,8 +282,9 @@ fn shipped_deeplabcut_example_reads_back_its_synthetic_track() {
     assert_eq!(t.times.len(), 60);
     assert!(t.masked_total() > 0, "the example has dropouts");
     // The same synthetic track, made in memory: the tracked z must match
-    // it to the pixel rounding (0.0005 px = 0.25 um).
-    let skel = skeleton("cownose");
+    // it to the pixel rounding (0.0005 px = 0.25 um), on the first-wave
+    // skeleton it was made on.
+    let skel = skeleton("legacy_cownose");
     let p = TrackSynth {
         gait: Gait::from_degrees(1.45, 0.2, 0.2, 0.5, 0.25),
         period_s: 1.0,
@@ -355,7 +356,8 @@ fn synthetic_noise_has_the_stated_size_and_the_seed_fixes_it() {
 fn shipped_tracks_remake_byte_for_byte_from_their_headers() {
     let dir = temp_dir("track-remake");
     std::fs::create_dir_all(dir.join("data/skeletons")).expect("dir");
-    for sk in ["cownose", "atlantic"] {
+    // The tracks were made on the first-wave skeletons.
+    for sk in ["legacy_cownose", "legacy_atlantic"] {
         std::fs::copy(
             root().join(format!("data/skeletons/{sk}.csv")),
             dir.join(format!("data/skeletons/{sk}.csv")),

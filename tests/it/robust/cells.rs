@@ -99,10 +99,12 @@ fn checkpoint(env: &Envelope, edit: usize, change: &dyn Fn(&mut serde_json::Valu
     text
 }
 
+/// The run of tests/data/envelope_v1, on the first-wave files it was made on.
 fn run_v1(out: &Path) -> (i32, String, String) {
     let args = v1_args(out);
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    raygait(&args, None)
+    let files = crate::common::first_wave_cownose("ckpt-first-wave");
+    raygait(&args, Some(&files))
 }
 
 /// One edit of a checkpoint record.
