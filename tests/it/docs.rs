@@ -320,10 +320,10 @@ fn the_docs_runner_fails_on_a_failing_command_or_a_changed_output() {
     let expected_failure = failing.replacen("```sh", "```sh exit=1", 1);
     assert!(check(&expected_failure, "x.md", bin, &cwd).is_empty());
 
-    let changed = "```sh\nraygait simulate --skeleton data/skeletons/cownose.csv \\\n  --theta-max 1.45 --nc 0.2 --ns 0.2 --delta 0.5\n```\n\n```text\npeak strain: 7.732% (link radial 13-14, joint 19)\npeak strain: 7.733% (link radial 13-14, joint 19)\n```\n";
+    let changed = "```sh\nraygait simulate --skeleton data/skeletons/cownose.csv \\\n  --theta-max 1.45 --nc 0.2 --ns 0.2 --delta 0.5\n```\n\n```text\npeak strain: 9.817% (link radial 15-16, joint 22)\npeak strain: 9.818% (link radial 15-16, joint 22)\n```\n";
     let f = check(changed, "changed.md", bin, &cwd);
     assert_eq!(f.len(), 1, "{f:?}");
-    assert!(f[0].contains("7.733%"), "{f:?}");
+    assert!(f[0].contains("9.818%"), "{f:?}");
 
     assert!(words("raygait fit > out.txt").is_err());
     assert_eq!(
