@@ -357,7 +357,7 @@ fn efficiency_lies_between_zero_and_one() {
         (
             "atlantic",
             ATLANTIC_TABLE1,
-            FlowConditions::sea_water(0.686, 2.48),
+            FlowConditions::sea_water(0.686, 4.28),
         ),
     ] {
         let skel = skeleton(name);
