@@ -55,7 +55,8 @@ pub enum SweepMethod {
 pub struct SweepSpec {
     /// How alpha changes the skeleton.
     pub method: SweepMethod,
-    /// Generator preset of the source (`atlantic` or `cownose`), for
+    /// Generator preset of the source (`atlantic`, `cownose` or their
+    /// `reconstructed_` forms, see `experiments::preset`), for
     /// `method = "generator"`.
     #[serde(default)]
     pub preset: Option<String>,
