@@ -222,24 +222,11 @@ fn documents() -> Vec<PathBuf> {
     docs
 }
 
-fn copy_tree(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).expect("mkdir");
-    for e in std::fs::read_dir(from).expect("read dir") {
-        let e = e.expect("entry");
-        let target = to.join(e.file_name());
-        if e.file_type().expect("type").is_dir() {
-            copy_tree(&e.path(), &target);
-        } else {
-            std::fs::copy(e.path(), &target).expect("copy");
-        }
-    }
-}
-
 /// A working folder with copies of what the documents' commands read.
 fn workspace(name: &str) -> PathBuf {
     let dir = temp_dir(name);
     for d in ["data", "problems", "tests/data"] {
-        copy_tree(&shipped(d), &dir.join(d));
+        crate::common::copy_tree(&shipped(d), &dir.join(d));
     }
     dir
 }
