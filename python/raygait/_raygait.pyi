@@ -19,7 +19,7 @@ class Skeleton:
         """Reads a joint table CSV (``radial,joint,x,y,z``, mm)."""
     @staticmethod
     def synth(name: str) -> Skeleton:
-        """The synthetic ``cownose`` or ``atlantic`` skeleton."""
+        """A synthetic skeleton: ``cownose`` or ``atlantic`` (first wave), ``reconstructed_cownose`` or ``reconstructed_atlantic`` (the shipped files)."""
     @property
     def radials(self) -> int:
         """Number of radials R."""

@@ -77,19 +77,18 @@ impl Skeleton {
         Skeleton::new(py, inner, path, checksum, warnings)
     }
 
-    /// The synthetic skeleton of `name` (`cownose` or `atlantic`), as
-    /// `raygait skeleton synth` makes it.
+    /// The synthetic skeleton of `name`: `cownose` or `atlantic` (the
+    /// first-wave skeletons, as `raygait skeleton synth --preset` makes
+    /// them), `reconstructed_cownose` or `reconstructed_atlantic` (the
+    /// shipped `data/skeletons/*.csv`).
     #[staticmethod]
     fn synth(py: Python<'_>, name: &str) -> PyResult<Skeleton> {
-        let params = match name.trim().to_lowercase().as_str() {
-            "cownose" => SynthParams::cownose(),
-            "atlantic" => SynthParams::atlantic(),
-            other => {
-                return Err(crate::Error::new_err(format!(
-                    "`{other}`: no synthetic skeleton of that name (use cownose or atlantic)"
-                )))
-            }
-        };
+        let name = name.trim().to_lowercase();
+        let params = SynthParams::preset(&name).ok_or_else(|| {
+            crate::Error::new_err(format!(
+                "`{name}`: no synthetic skeleton of that name (use cownose or atlantic for the first-wave skeletons, reconstructed_cownose or reconstructed_atlantic for the shipped ones)"
+            ))
+        })?;
         let inner = lib(generate(&params))?;
         let checksum = fnv1a64(inner.to_csv(&[]).as_bytes());
         let source = PathBuf::from("<synthetic skeleton>");

@@ -45,11 +45,17 @@ def test_joints_are_the_rows_of_the_file():
     assert np.all(skel.joints[:, 4] == 0.0)
 
 
-def test_synth_skeleton_is_the_shipped_one():
-    shipped = rg.Skeleton.from_csv(COWNOSE)
-    made = rg.Skeleton.synth("cownose")
-    assert made.radials == shipped.radials
-    np.testing.assert_allclose(made.joints, shipped.joints, atol=1e-3)
+def test_synth_skeletons_are_the_shipped_ones():
+    for name, path in [
+        ("reconstructed_cownose", COWNOSE),
+        ("cownose", "data/skeletons/legacy_cownose.csv"),
+    ]:
+        shipped = rg.Skeleton.from_csv(path)
+        made = rg.Skeleton.synth(name)
+        assert made.radials == shipped.radials
+        np.testing.assert_allclose(made.joints, shipped.joints, atol=1e-3)
+    with pytest.raises(rg.Error, match="reconstructed_cownose"):
+        rg.Skeleton.synth("manta")
 
 
 def test_simulate_matches_cli_summary_and_tables(tmp_path):

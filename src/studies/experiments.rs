@@ -267,16 +267,12 @@ pub(crate) fn planform_size(skel: &Skeleton, panels: u32, extra: u32) -> (u32, u
 /// The generator preset `name`: `atlantic` or `cownose` (the first-wave
 /// skeletons), `reconstructed_atlantic` or `reconstructed_cownose`.
 pub(crate) fn preset(name: &str) -> Result<SynthParams> {
-    match name {
-        "atlantic" => Ok(SynthParams::atlantic()),
-        "cownose" => Ok(SynthParams::cownose()),
-        "reconstructed_atlantic" => Ok(SynthParams::reconstructed_atlantic()),
-        "reconstructed_cownose" => Ok(SynthParams::reconstructed_cownose()),
-        other => Err(Error::setting(
+    SynthParams::preset(name).ok_or_else(|| {
+        Error::setting(
             "preset",
-            format!("`{other}` is not a preset: use `atlantic` or `cownose` (the first-wave skeletons), or `reconstructed_atlantic` or `reconstructed_cownose` (the shipped ones)"),
-        )),
-    }
+            format!("`{name}` is not a preset: use `atlantic` or `cownose` (the first-wave skeletons), or `reconstructed_atlantic` or `reconstructed_cownose` (the shipped ones)"),
+        )
+    })
 }
 
 /// The skeleton a global study starts from: `skeleton` (a file; IRJP

@@ -136,6 +136,19 @@ impl SynthParams {
         }
     }
 
+    /// The preset by name: `cownose` or `atlantic` (the first-wave
+    /// skeletons, `data/skeletons/legacy_*.csv`), `reconstructed_cownose` or
+    /// `reconstructed_atlantic` (the shipped `data/skeletons/*.csv`).
+    pub fn preset(name: &str) -> Option<Self> {
+        match name {
+            "cownose" => Some(Self::cownose()),
+            "atlantic" => Some(Self::atlantic()),
+            "reconstructed_cownose" => Some(Self::reconstructed_cownose()),
+            "reconstructed_atlantic" => Some(Self::reconstructed_atlantic()),
+            _ => None,
+        }
+    }
+
     fn check(&self) -> Result<()> {
         let pos = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
