@@ -118,8 +118,9 @@ pub struct ModelArgs {
     skeleton: Option<PathBuf>,
     /// Generator preset instead: `alpha` is added to its IRJP angle,
     /// `spacing` scales its segment length, and the skeleton is regenerated
-    /// at every point (wide ranges work).
-    #[arg(long, value_parser = ["cownose", "atlantic"])]
+    /// at every point (wide ranges work): `cownose`, `atlantic` (first
+    /// wave), `reconstructed_cownose`, `reconstructed_atlantic` (shipped).
+    #[arg(long, value_parser = ["cownose", "atlantic", "reconstructed_cownose", "reconstructed_atlantic"])]
     preset: Option<String>,
     #[command(flatten)]
     gait: GaitArgs,

@@ -18,8 +18,11 @@ pub enum SkeletonCmd {
 
 #[derive(Args)]
 pub struct SynthArgs {
-    /// Start from a species preset; other flags override its values.
-    #[arg(long, value_parser = ["cownose", "atlantic"])]
+    /// Start from a species preset, the first-wave skeleton (`cownose`,
+    /// `atlantic`) or the shipped reconstructed one
+    /// (`reconstructed_cownose`, `reconstructed_atlantic`); other flags
+    /// override its values.
+    #[arg(long, value_parser = ["cownose", "atlantic", "reconstructed_cownose", "reconstructed_atlantic"])]
     preset: String,
     /// Planform shape.
     #[arg(long)]
@@ -81,10 +84,8 @@ fn info(a: SkeletonInput) -> anyhow::Result<ExitCode> {
 }
 
 fn synth_cmd(a: SynthArgs) -> anyhow::Result<ExitCode> {
-    let mut p = match a.preset.as_str() {
-        "cownose" => SynthParams::cownose(),
-        _ => SynthParams::atlantic(),
-    };
+    let mut p = SynthParams::preset(&a.preset)
+        .ok_or_else(|| anyhow::anyhow!("`{}` is not a preset", a.preset))?;
     let mut command = format!("raygait skeleton synth --preset {}", a.preset);
     macro_rules! set {
         ($field:ident, $flag:literal) => {
