@@ -102,6 +102,19 @@ pub struct SpecimenBox {
     /// Chord fraction of the tip (rhomboid planforms only).
     #[serde(default)]
     pub tip_v: Option<[f64; 2]>,
+    /// The specimen's own planform, fixed, instead of the preset's: for a
+    /// species the presets do not describe (from a planform photo).
+    #[serde(default)]
+    pub planform: Option<Planform>,
+    /// Its span, midline to tip (mm), fixed.
+    #[serde(default)]
+    pub span: Option<f64>,
+    /// Its chord (mm), fixed.
+    #[serde(default)]
+    pub chord: Option<f64>,
+    /// Its number of radials R, fixed.
+    #[serde(default)]
+    pub radials: Option<usize>,
 }
 
 impl SpecimenBox {
@@ -115,10 +128,18 @@ impl SpecimenBox {
         ]
     }
 
+    /// The preset with the fixed planform keys applied.
     fn base(&self) -> SynthParams {
-        match self.preset {
+        let preset = match self.preset {
             Preset::Cownose => SynthParams::cownose(),
             Preset::Atlantic => SynthParams::atlantic(),
+        };
+        SynthParams {
+            planform: self.planform.unwrap_or(preset.planform),
+            span: self.span.unwrap_or(preset.span),
+            chord: self.chord.unwrap_or(preset.chord),
+            radials: self.radials.unwrap_or(preset.radials),
+            ..preset
         }
     }
 }
@@ -242,6 +263,13 @@ fn dims(file: &ProblemFile, p: &CalibrateProblem, f: &FindingsProblem) -> Result
                 file,
                 name,
                 format!("the findings file has no [[specimen]] named `{name}`"),
+            ));
+        }
+        if let Err(e) = generate(&b.base()) {
+            return Err(bad_box(
+                file,
+                name,
+                format!("the fixed planform makes no skeleton: {e}"),
             ));
         }
         if b.tip_v.is_some() && b.base().planform != Planform::Rhomboid {
@@ -429,6 +457,21 @@ fn command(name: &str, b: &SpecimenBox, sp: &SynthParams) -> String {
         Preset::Atlantic => "atlantic",
     };
     let mut cmd = format!("raygait skeleton synth --preset {preset}");
+    if let Some(p) = b.planform {
+        let shape = match p {
+            Planform::Rhomboid => "rhomboid",
+            Planform::Ellipse => "ellipse",
+        };
+        let _ = write!(cmd, " --planform {shape}");
+    }
+    for (flag, v) in [("span", b.span), ("chord", b.chord)] {
+        if let Some(v) = v {
+            let _ = write!(cmd, " --{flag} {v}");
+        }
+    }
+    if let Some(r) = b.radials {
+        let _ = write!(cmd, " --radials {r}");
+    }
     for (flag, param) in [
         ("segment-length", "segment_length"),
         ("irjp-alpha", "irjp_alpha_deg"),

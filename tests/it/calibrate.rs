@@ -394,3 +394,87 @@ fn the_reconstructed_parameters_make_the_shipped_skeletons() {
         assert_ne!(legacy, made);
     }
 }
+
+/// A species the presets do not describe: its planform fixed in the box
+/// (`planform`, `span`, `chord`, `radials`), its anatomy sampled. Every
+/// written skeleton has that planform, and its synth line remakes it; a
+/// planform the generator cannot make is refused naming the box.
+#[test]
+fn calibrate_takes_a_fixed_planform_for_a_new_species() {
+    let dir = temp_dir("calibrate-planform");
+    std::fs::write(
+        dir.join("all.toml"),
+        "[[region]]\nname = \"all\"\npolygon = [[0, 0], [1, 0], [1, 1], [0, 1]]\nmean = 0.1\nsd = 0.01\nn = 4\n",
+    )
+    .expect("regions");
+    let sk = shipped("data/skeletons/cownose.csv").display().to_string();
+    std::fs::write(
+        dir.join("findings.toml"),
+        format!(
+            r#"kind = "findings"
+steps = 40
+output_dir = "out-findings"
+
+[[specimen]]
+name = "skate"
+skeleton = "{sk}"
+regions = "all.toml"
+gait = {{ theta_max_deg = 1.0, nc = 0.2, ns = 0.2, delta_deg = 0.3 }}
+
+[[finding]]
+id = "within"
+paper = "a made-up statement"
+measure = {{ of = "swap", skeleton = "skate", inputs = "skate" }}
+criterion = [{{ quantity = "max_share_of_limit", op = "at_most", value = 1.0 }}]
+"#
+        ),
+    )
+    .expect("findings");
+    let problem = |extra: &str| {
+        format!(
+            "kind = \"calibrate\"\nfindings = \"findings.toml\"\nsamples = 3\nseed = 5\noutput_dir = \"out\"\ncalibrate = [\"within\"]\nvalidate = []\n\n[box.skate]\npreset = \"cownose\"\nsegment_length = [9.0, 13.0]\n{extra}"
+        )
+    };
+    let file = dir.join("calibrate.toml");
+    let fixed = "planform = \"ellipse\"\nspan = 200.0\nchord = 250.0\nradials = 20\n";
+    std::fs::write(&file, problem(fixed)).expect("problem");
+    let (code, stdout, stderr) = raygait(&["run", file.to_str().expect("path")], None);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("3 samples (seed 5), 0 refused"), "{stdout}");
+    let written = dir.join("out/skate.csv");
+    let (skel, _) = raygait::io::skeleton::read_skeleton(&written, Default::default())
+        .expect("the chosen skeleton");
+    assert_eq!(skel.radials(), 20);
+    assert!((skel.span() - 200.0).abs() < 1e-9 && (skel.chord() - 250.0).abs() < 1e-9);
+    let text = std::fs::read_to_string(&written).expect("text");
+    let line = text
+        .lines()
+        .find_map(|l| l.strip_prefix("# The same joints under a plain synthetic header: raygait "))
+        .expect("synth line");
+    assert!(
+        line.contains("--planform ellipse --span 200 --chord 250 --radials 20"),
+        "{line}"
+    );
+    let plain = dir.join("plain.csv");
+    let mut args: Vec<String> = line.split_whitespace().map(String::from).collect();
+    let at = args
+        .iter()
+        .position(|a| a == "--out-file")
+        .expect("--out-file");
+    args[at + 1] = plain.display().to_string();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (code, _, stderr) = raygait(&args, None);
+    assert_eq!(code, 0, "{stderr}");
+    let (again, _) =
+        raygait::io::skeleton::read_skeleton(&plain, Default::default()).expect("plain");
+    assert_eq!(again, skel);
+    std::fs::write(&file, problem("span = -5.0\n")).expect("problem");
+    let (code, _, stderr) = raygait(&["run", file.to_str().expect("path")], None);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(
+        stderr.contains("calibrate.toml")
+            && stderr.contains("[box.skate]")
+            && stderr.contains("span"),
+        "{stderr}"
+    );
+}
