@@ -556,13 +556,28 @@ impl Verdict {
     /// `skel` (one limit per link, one per region).
     pub fn new(skel: &Skeleton, ws: &Workspace, limits: &Limits) -> Verdict {
         let peaks: Vec<f64> = (0..skel.links().len()).map(|l| ws.peak_strain(l)).collect();
-        Verdict::from_peaks(skel, &peaks, limits)
+        Verdict::judge(skel, &peaks, limits)
     }
 
     /// The verdict of peak strains `peaks` (one per link of `skel`, in
     /// its order). A peak that is not a finite number counts as over its
-    /// limit, so a verdict over a NaN is never feasible.
-    pub fn from_peaks(skel: &Skeleton, peaks: &[f64], limits: &Limits) -> Verdict {
+    /// limit, so a verdict over a NaN is never feasible. Refused unless
+    /// there is one peak, and one limit, per link of `skel`.
+    pub fn from_peaks(skel: &Skeleton, peaks: &[f64], limits: &Limits) -> Result<Verdict> {
+        let links = skel.links().len();
+        for (what, n) in [("peaks", peaks.len()), ("limits", limits.link.len())] {
+            if n != links {
+                return Err(Error::setting(
+                    what,
+                    format!("{n} given for a skeleton of {links} links: one per link"),
+                ));
+            }
+        }
+        Ok(Verdict::judge(skel, peaks, limits))
+    }
+
+    /// [`Verdict::from_peaks`] on lengths already known to match.
+    fn judge(skel: &Skeleton, peaks: &[f64], limits: &Limits) -> Verdict {
         let set = limits.regions();
         let links = skel.links();
         let mut regions: Vec<RegionVerdict> = set

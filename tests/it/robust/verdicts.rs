@@ -17,12 +17,25 @@ fn a_nan_or_infinite_peak_strain_is_never_a_feasible_verdict() {
     let peaks: Vec<f64> = (0..skel.links().len()).map(|l| ws.peak_strain(l)).collect();
     let from_ws = Verdict::new(&skel, &ws, &limits);
     assert!(from_ws.feasible, "the control gait is feasible");
-    assert_eq!(Verdict::from_peaks(&skel, &peaks, &limits), from_ws);
+    assert_eq!(
+        Verdict::from_peaks(&skel, &peaks, &limits).expect("one per link"),
+        from_ws
+    );
+    // One peak too few or too many is refused, not indexed past.
+    for n in [peaks.len() - 1, peaks.len() + 1, 0] {
+        let p = vec![0.0; n];
+        let err = Verdict::from_peaks(&skel, &p, &limits).expect_err("wrong count");
+        assert!(err.to_string().contains("one per link"), "{err}");
+    }
+    let other = skeleton("legacy_cownose");
+    let err = Verdict::from_peaks(&other, &vec![0.0; other.links().len()], &limits)
+        .expect_err("limits of another skeleton");
+    assert!(err.to_string().contains("limits"), "{err}");
     for bad in [f64::NAN, f64::INFINITY, -f64::NAN] {
         for at in [0, peaks.len() / 2, peaks.len() - 1] {
             let mut p = peaks.clone();
             p[at] = bad;
-            let v = Verdict::from_peaks(&skel, &p, &limits);
+            let v = Verdict::from_peaks(&skel, &p, &limits).expect("one per link");
             assert!(!v.feasible, "{bad} at link {at} is not feasible");
             let over: usize = v.regions.iter().map(|r| r.links_over).sum();
             assert_eq!(over, 1, "{bad} at link {at} counts as one link over");
