@@ -56,7 +56,7 @@
 //! ```
 
 use crate::analysis::tensile::{LimitsReport, Sample, Sites, MAX_STRAIN, MIN_ROWS};
-use crate::error::{Error, InputError, Location, Result};
+use crate::error::{toml_error, Error, InputError, Location, Result};
 use crate::io::read_text;
 use crate::io::skeleton::parse_finite;
 use crate::model::regions::{Region, RegionSet};
@@ -489,10 +489,7 @@ fn line_at(text: &str, offset: usize) -> usize {
 }
 
 fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, file: &Path) -> Result<T> {
-    toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| line_at(text, s.start));
-        Error::input(file, line, InputError::toml(e.message().trim()))
-    })
+    toml::from_str(text).map_err(|e| toml_error(text, file, &e))
 }
 
 /// A file's identity for matching sidecar entries to records.

@@ -22,7 +22,7 @@
 //! Both parsers hand their rows to the model's one validation
 //! (`crate::model::track::assemble`).
 
-use crate::error::{Error, InputError, Result};
+use crate::error::{toml_error, Error, InputError, Result};
 use crate::io::skeleton::parse_finite;
 use crate::model::track::{
     assemble, DlcConfig, DlcOptions, Raw, RestPlane, Track, DLC_COORDS, TIDY_HEADER,
@@ -154,12 +154,7 @@ impl DlcConfig {
     pub fn read(path: &Path) -> Result<DlcConfig> {
         let text = crate::io::read_text(path)?;
         let text = text.as_str();
-        toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
-            Error::input(path, line, InputError::toml(e.message().trim()))
-        })
+        toml::from_str(text).map_err(|e| toml_error(text, path, &e))
     }
 }
 
