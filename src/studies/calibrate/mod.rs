@@ -35,10 +35,13 @@ use crate::studies::findings::{
 };
 use crate::synth::skeleton::{generate, Planform, SynthParams};
 use rayon::prelude::*;
+use report::reconstructed;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::PathBuf;
+
+mod report;
 
 /// The most samples a calibrate problem may ask for: each runs a whole
 /// findings file, a fraction of a second, so this bounds a run to minutes.
@@ -610,163 +613,6 @@ pub fn evaluate_calibration(
         chosen,
         samples,
     })
-}
-
-impl CalibrateReport {
-    /// Every sample as CSV: its parameters, whether it was refused, the
-    /// calibration findings held, the worst margin and one 0/1 column per
-    /// finding (empty when refused).
-    pub fn csv(&self) -> String {
-        let ids: Vec<&str> = self.robustness.iter().map(|r| r.id.as_str()).collect();
-        let mut out = String::from("sample");
-        for d in &self.dims {
-            let _ = write!(out, ",{}", d.key());
-        }
-        let _ = writeln!(
-            out,
-            ",refused,calibrate_held,worst_margin,{}",
-            ids.join(",")
-        );
-        for s in &self.samples {
-            let _ = write!(out, "{}", s.index);
-            for d in &self.dims {
-                let _ = write!(out, ",{}", s.parameters[&d.key()]);
-            }
-            let margin = s.worst_margin.map(|m| m.to_string()).unwrap_or_default();
-            let _ = write!(
-                out,
-                ",{},{},{margin}",
-                u8::from(s.refused.is_some()),
-                s.calibrate_held
-            );
-            for id in &ids {
-                let v = s
-                    .holds
-                    .get(*id)
-                    .map_or(String::new(), |&h| u8::from(h).to_string());
-                let _ = write!(out, ",{v}");
-            }
-            out.push('\n');
-        }
-        out
-    }
-
-    /// The robustness table, the chosen sample and its held-out outcome.
-    pub fn markdown(&self) -> String {
-        let n = self.samples.len();
-        let refused = self.samples.iter().filter(|s| s.refused.is_some()).count();
-        let c = &self.chosen;
-        let mut out = format!(
-            "{n} samples (seed {}), {refused} refused\n\n| finding | role | holds in (of evaluated) | fraction | SE | holds among the {} best-calibrated | holds on the files | holds at the chosen sample |\n|---|---|---|---|---|---|---|---|\n",
-            self.seed, c.best
-        );
-        let chosen = &self.samples[c.index];
-        for r in &self.robustness {
-            let yes = |b: bool| if b { "yes" } else { "**no**" };
-            let _ = writeln!(
-                out,
-                "| {} | {} | {} of {} | {:.3} | {:.3} | {} | {} | {} |",
-                r.id,
-                r.role,
-                r.held,
-                r.evaluated,
-                r.fraction,
-                r.se,
-                r.held_among_best,
-                yes(r.holds_on_files),
-                yes(chosen.holds.get(&r.id) == Some(&true))
-            );
-        }
-        let margin = chosen
-            .worst_margin
-            .map_or("none".into(), |m| format!("{m:.4}"));
-        let _ = writeln!(
-            out,
-            "\nchosen: sample {}, {} of {} calibration findings hold (worst margin {margin})",
-            c.index, c.calibrate_held, c.calibrate_total
-        );
-        for d in &self.dims {
-            let _ = writeln!(
-                out,
-                "  {} = {:.4} (box [{}, {}])",
-                d.key(),
-                chosen.parameters[&d.key()],
-                d.lo,
-                d.hi
-            );
-        }
-        let held = c.validate.values().filter(|&&h| h).count();
-        let _ = writeln!(out, "held out: {held} of {} hold there", c.validate.len());
-
-        for (id, h) in &c.validate {
-            let _ = writeln!(
-                out,
-                "  {id}: {}",
-                if *h { "holds" } else { "does not hold" }
-            );
-        }
-        if !c.validate.is_empty() {
-            let evaluated = self.robustness.first().map_or(0, |r| r.evaluated);
-            let _ = writeln!(
-                out,
-                "every held-out finding together: in {} of the {} best-calibrated samples ({} calibration findings hold), against {} of all {evaluated}",
-                c.validate_together_best, c.best, c.calibrate_held, c.validate_together_all
-            );
-        }
-        let _ = writeln!(out, "remake the chosen skeletons with:");
-        for cmd in &c.commands {
-            let _ = writeln!(out, "  {cmd}");
-        }
-        out
-    }
-}
-
-/// The chosen sample's skeleton of each boxed specimen, as `<name>.csv`
-/// text: the synthetic header with every generator parameter, then the
-/// `RECONSTRUCTED` block naming the sample, the findings it was calibrated
-/// on and the held-out ones with their outcome there.
-fn reconstructed(
-    file: &ProblemFile,
-    p: &CalibrateProblem,
-    report: &CalibrateReport,
-) -> Result<Vec<(String, String)>> {
-    let c = &report.chosen;
-    let s = &report.samples[c.index];
-    let x: Vec<f64> = report.dims.iter().map(|d| s.parameters[&d.key()]).collect();
-    let margin = s.worst_margin.map_or("none".into(), |m| format!("{m:.4}"));
-    let held_out: Vec<String> = c
-        .validate
-        .iter()
-        .map(|(id, h)| format!("{id} ({})", if *h { "holds" } else { "does not hold" }))
-        .collect();
-    let mut files = Vec::new();
-    for ((name, sp), cmd) in synth_params(p, &report.dims, &x).iter().zip(&c.commands) {
-        let skel = generate(sp)?;
-        let remake = format!(
-            "raygait run {} (it writes {name}.csv to its output folder)",
-            file.path.display()
-        );
-        let mut header = crate::synth::skeleton::header(sp, name, &remake);
-        header.extend([
-            format!(
-                "RECONSTRUCTED by `raygait run {}`: the generator parameters are its sample {} of {} (seed {}), the one making the most calibration findings hold ({} of {}, worst margin {margin}).",
-                file.path.display(),
-                c.index,
-                report.samples.len(),
-                report.seed,
-                c.calibrate_held,
-                c.calibrate_total
-            ),
-            format!("calibrated on: {}", p.calibrate.join(", ")),
-            format!(
-                "held out: {}",
-                if held_out.is_empty() { "none".into() } else { held_out.join(", ") }
-            ),
-            format!("The same joints under a plain synthetic header: {cmd}"),
-        ]);
-        files.push((format!("{name}.csv"), skel.to_csv(&header)));
-    }
-    Ok(files)
 }
 
 /// Runs the calibration: writes `calibrate.json`, `samples.csv`,
