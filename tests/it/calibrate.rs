@@ -252,6 +252,21 @@ fn calibrate_fractions_and_choice_match_a_direct_run_on_each_sampled_skeleton() 
     assert_eq!(joints(&written), joints(&direct_file));
 }
 
+/// Runs a header's `skeleton synth ...` line (without `raygait `) with its
+/// `--out-file` pointed at `out`; returns `out`.
+fn run_synth_line(line: &str, out: &Path) -> std::path::PathBuf {
+    let mut args: Vec<String> = line.split_whitespace().map(String::from).collect();
+    let at = args
+        .iter()
+        .position(|a| a == "--out-file")
+        .expect("--out-file");
+    args[at + 1] = out.display().to_string();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (code, _, stderr) = raygait(&args, None);
+    assert_eq!(code, 0, "{stderr}");
+    out.to_path_buf()
+}
+
 /// The shipped default skeletons are byte for byte what
 /// `problems/paper/reconstruct.toml` writes, run as its header says, and
 /// the plain `skeleton synth` line in their header makes the same joints.
@@ -279,16 +294,7 @@ fn the_shipped_skeletons_are_what_the_reconstruction_writes() {
                 l.strip_prefix("# The same joints under a plain synthetic header: raygait ")
             })
             .expect("the plain synth line");
-        let plain = dir.join(format!("plain_{name}.csv"));
-        let mut args: Vec<String> = line.split_whitespace().map(String::from).collect();
-        let at = args
-            .iter()
-            .position(|a| a == "--out-file")
-            .expect("--out-file");
-        args[at + 1] = plain.display().to_string();
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let (code, _, stderr) = raygait(&args, None);
-        assert_eq!(code, 0, "{stderr}");
+        let plain = run_synth_line(line, &dir.join(format!("plain_{name}.csv")));
         let rows = |t: &str| {
             t.lines()
                 .filter(|l| !l.starts_with('#'))
@@ -455,16 +461,7 @@ criterion = [{{ quantity = "max_share_of_limit", op = "at_most", value = 1.0 }}]
         line.contains("--planform ellipse --span 200 --chord 250 --radials 20"),
         "{line}"
     );
-    let plain = dir.join("plain.csv");
-    let mut args: Vec<String> = line.split_whitespace().map(String::from).collect();
-    let at = args
-        .iter()
-        .position(|a| a == "--out-file")
-        .expect("--out-file");
-    args[at + 1] = plain.display().to_string();
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let (code, _, stderr) = raygait(&args, None);
-    assert_eq!(code, 0, "{stderr}");
+    let plain = run_synth_line(line, &dir.join("plain.csv"));
     let (again, _) =
         raygait::io::skeleton::read_skeleton(&plain, Default::default()).expect("plain");
     assert_eq!(again, skel);
