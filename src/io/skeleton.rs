@@ -20,9 +20,10 @@ pub fn read_skeleton(path: &Path, opts: SkeletonOptions) -> Result<(Skeleton, Ve
     Skeleton::from_rows(&rows, path, opts)
 }
 
-/// The header lines that start a reconstruction's provenance block
-/// (written by `kind = "calibrate"`, [`crate::studies::calibrate`]).
-const PROVENANCE: [&str; 3] = ["RECONSTRUCTED ", "calibrated on:", "held out:"];
+/// How the lines of a reconstruction's provenance block start: the one
+/// contract between its writer (`kind = "calibrate"`,
+/// [`crate::studies::calibrate`]) and [`provenance`].
+pub const PROVENANCE: [&str; 3] = ["RECONSTRUCTED by ", "calibrated on: ", "held out: "];
 
 /// The provenance of a reconstructed skeleton: the `# RECONSTRUCTED by ...`,
 /// `# calibrated on: ...` and `# held out: ...` lines of its leading comment

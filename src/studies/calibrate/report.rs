@@ -4,6 +4,7 @@
 
 use super::{synth_params, CalibrateProblem, CalibrateReport};
 use crate::error::Result;
+use crate::io::skeleton::PROVENANCE;
 use crate::studies::file::ProblemFile;
 use crate::synth::skeleton::generate;
 use std::fmt::Write as _;
@@ -145,7 +146,8 @@ pub(super) fn reconstructed(
         let mut header = crate::synth::skeleton::header(sp, name, &remake);
         header.extend([
             format!(
-                "RECONSTRUCTED by `raygait run {}`: the generator parameters are its sample {} of {} (seed {}), the one making the most calibration findings hold ({} of {}, worst margin {margin}).",
+                "{}`raygait run {}`: the generator parameters are its sample {} of {} (seed {}), the one making the most calibration findings hold ({} of {}, worst margin {margin}).",
+                PROVENANCE[0],
                 file.path.display(),
                 c.index,
                 report.samples.len(),
@@ -153,9 +155,10 @@ pub(super) fn reconstructed(
                 c.calibrate_held,
                 c.calibrate_total
             ),
-            format!("calibrated on: {}", p.calibrate.join(", ")),
+            format!("{}{}", PROVENANCE[1], p.calibrate.join(", ")),
             format!(
-                "held out: {}",
+                "{}{}",
+                PROVENANCE[2],
                 if held_out.is_empty() { "none".into() } else { held_out.join(", ") }
             ),
             format!("The same joints under a plain synthetic header: {cmd}"),
