@@ -17,6 +17,7 @@
 //! | [`geometry`], [`synth`] | new skeletons from old; synthetic data |
 //! | [`analysis`] | one user question per module |
 //! | [`io`], [`plot`] | file formats and the atomic writer; figures |
+//! | [`request`] | one request type per question, read by every door |
 //! | [`studies`] | the problem runner and the paper's experiments |
 //!
 //! # A walk through the library
@@ -86,6 +87,7 @@ pub mod geometry;
 pub mod io;
 pub mod model;
 pub mod plot;
+pub mod request;
 pub mod solvers;
 pub mod studies;
 pub mod synth;

@@ -35,7 +35,9 @@ enum Command {
     Run {
         /// The problem file.
         problem: PathBuf,
-        /// Print the report as JSON (`kind = "findings"` only).
+        /// Print the report as JSON: for the request kinds (simulate, hydro)
+        /// the command's `--json` object; for `kind = "findings"`
+        /// `{"findings": [...]}`.
         #[arg(long)]
         json: bool,
         /// Colour scale of a swap study's strain maps, over the file's

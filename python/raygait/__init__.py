@@ -35,6 +35,7 @@ from ._raygait import (
 from . import _raygait
 
 __all__ = [
+    "Answer",
     "Envelope",
     "Error",
     "Fit",
@@ -47,6 +48,7 @@ __all__ = [
     "Verdict",
     "envelope",
     "fit",
+    "hydro",
     "maxamp",
     "read_deeplabcut",
     "read_track",
@@ -280,3 +282,87 @@ def envelope(
         threads=threads,
         progress=progress,
     )
+
+
+class Answer:
+    """The answer to one question, as the command prints it with ``--json``.
+
+    ``to_dict()`` is that JSON object (equal to the CLI's ``--json``);
+    keys are also read as items (``answer["thrust_n"]``). ``notes`` holds
+    the run's report lines (``warning: ...``, ``wrote PATH``).
+    """
+
+    def __init__(self, kind: str, answer: dict, notes: Sequence[str]):
+        self.kind = kind
+        self._answer = answer
+        self.notes = list(notes)
+
+    def to_dict(self) -> dict:
+        """The answer as plain Python objects (a fresh copy)."""
+        return json.loads(json.dumps(self._answer))
+
+    def __getitem__(self, key: str) -> Any:
+        return self._answer[key]
+
+    def keys(self):
+        """The answer's keys, in the CLI's order."""
+        return self._answer.keys()
+
+    def __repr__(self) -> str:
+        shown = ", ".join(f"{k}={v!r}" for k, v in list(self._answer.items())[:4]
+                          if not isinstance(v, (dict, list)))
+        return f"<raygait {self.kind} answer: {shown}>"
+
+
+def _gait_keys(gait: Union[Gait, Mapping[str, float], PathLike]) -> dict:
+    """The request's gait keys of a Gait, a mapping of the gait keys, or a
+    gait file's path (a ``fit --json`` output)."""
+    if isinstance(gait, Gait):
+        return {"gait": gait.to_dict()}
+    if isinstance(gait, Mapping):
+        return {"gait": dict(gait)}
+    return {"gait": os.fspath(gait)}
+
+
+def _ask(kind: str, request: dict, skel: Optional[Skeleton] = None,
+         regions: Optional[Regions] = None, track: Optional[Track] = None) -> Answer:
+    text, notes = _raygait.answer(kind, json.dumps(request), skel, regions, track)
+    return Answer(kind, json.loads(text), notes)
+
+
+def hydro(
+    skel: Skeleton,
+    gait: Union[Gait, Mapping[str, float], PathLike],
+    *,
+    speed_m_s: float,
+    frequency_hz: float,
+    density_kg_m3: Optional[float] = None,
+    strips: int = 20,
+    steps: int = 100,
+    harmonics: int = 3,
+    gradient: bool = False,
+) -> Answer:
+    """First-order hydrodynamics of one gait, as ``raygait hydro`` estimates
+    it: strip-theory thrust, power, Froude efficiency and Strouhal number at
+    swimming speed ``speed_m_s`` (m/s) and fin-beat frequency
+    ``frequency_hz`` (Hz), in a fluid of ``density_kg_m3`` (default sea
+    water, 1025). ``gait`` is a :class:`Gait`, a mapping of the gait keys or
+    a gait file (a ``fit --json`` output). ``to_dict()`` equals
+    ``raygait hydro ... --json``.
+    """
+    request = {
+        **_gait_keys(gait),
+        "speed": float(speed_m_s),
+        "frequency": float(frequency_hz),
+        "density": None if density_kg_m3 is None else float(density_kg_m3),
+        "strips": int(strips),
+        "steps": int(steps),
+        "harmonics": int(harmonics),
+        "gradient": bool(gradient),
+    }
+    return _ask("hydro", request, skel)
+
+
+def __dir__():
+    """The public names only (``dir(raygait)``), as ``__all__`` lists them."""
+    return list(__all__)

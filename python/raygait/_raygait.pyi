@@ -219,3 +219,12 @@ def envelope(
     **settings: Any,
 ) -> Envelope:
     """Called by :func:`raygait.envelope`, which documents the settings."""
+
+def answer(
+    kind: str,
+    request: str,
+    skeleton: Optional[Skeleton] = None,
+    regions: Optional[Regions] = None,
+    track: Optional[Track] = None,
+) -> Tuple[str, List[str]]: ...
+def request_defaults(kind: str) -> str: ...

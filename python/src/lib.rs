@@ -7,6 +7,7 @@
 //! that the command line prints as JSON are built from the same library
 //! reports, so `to_dict()` equals the CLI's `--json` object.
 
+mod ask;
 mod fin;
 mod sweep;
 mod track;
@@ -71,6 +72,7 @@ impl Raised {
 #[pymodule]
 fn _raygait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("Error", m.py().get_type::<Error>())?;
+    ask::register(m)?;
     fin::register(m)?;
     track::register(m)?;
     sweep::register(m)?;

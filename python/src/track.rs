@@ -19,7 +19,7 @@ use std::sync::Arc;
 /// stations over time (s).
 #[pyclass(module = "raygait", frozen)]
 pub struct Track {
-    inner: raygait::model::track::Track,
+    pub(crate) inner: raygait::model::track::Track,
 }
 
 #[pymethods]

@@ -1,11 +1,11 @@
 //! `raygait envelope`: sweeps, `envelope merge` and `envelope query`.
 
-use super::hydro::FlowArgs;
 use super::progress::with_bar;
 use clap::{Args, Subcommand};
 use raygait::analysis::envelope::{Demand, Envelope, EnvelopeSetup, Shard, Study};
 use raygait::analysis::maxamp::{Objective, Param, Target};
 use raygait::model::gait::GaitDeg;
+use raygait::request::FlowSpec;
 use raygait::studies::envelope;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -59,7 +59,7 @@ struct SweepArgs {
     #[arg(long, default_value = "amplitude")]
     objective: String,
     #[command(flatten)]
-    flow: FlowArgs,
+    flow: FlowSpec,
     /// A gait (a `raygait fit --json` output, or JSON/TOML with the gait
     /// keys) whose inputs that are not axes are kept in every cell: its Nc
     /// or Ns, its phase, and, unless delta is an axis, its up:down flap

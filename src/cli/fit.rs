@@ -1,7 +1,7 @@
 //! `raygait fit`: gait inputs from a tracked fin edge, under strain limits.
 
 use super::progress::Spinner;
-use super::simulate::{load, SkeletonInput};
+use super::simulate::load;
 use super::track::{load_track, DlcArgs};
 use anyhow::Context;
 use clap::Args;
@@ -11,13 +11,14 @@ use raygait::analysis::fit::{
 };
 use raygait::model::regions::{Limits, RegionSet};
 use raygait::plot::fit::FitFigure;
+use raygait::request::Fin;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Args)]
 pub struct FitArgs {
     #[command(flatten)]
-    input: SkeletonInput,
+    input: Fin,
     /// Track: tidy CSV (`t,station,z`, z in mm) or DeepLabCut CSV.
     #[arg(long)]
     track: PathBuf,

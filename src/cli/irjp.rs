@@ -1,20 +1,21 @@
 //! `raygait irjp`: change a skeleton's inter-radial joint pattern and write
 //! the new skeleton.
 
-use super::simulate::{load, SkeletonInput};
+use super::simulate::load;
 use anyhow::Context;
 use clap::Args;
 use raygait::geometry::irjp::{
     apply_pattern, default_pivot, length_change, slide_many, IrjpOptions, Pattern,
 };
 use raygait::io::write_atomic;
+use raygait::request::Fin;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Args)]
 pub struct IrjpArgs {
     #[command(flatten)]
-    input: SkeletonInput,
+    input: Fin,
     /// Rotate the joint lines by this angle (degrees; positive turns lines
     /// parallel to the body outward toward the tail).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -70,7 +71,7 @@ fn parse_slide(s: &str) -> Result<(usize, usize, f64), String> {
 /// Runs `irjp`.
 pub fn run(a: IrjpArgs) -> anyhow::Result<ExitCode> {
     let (skel, _) = load(&a.input)?;
-    let src = &a.input.skeleton;
+    let src = a.input.file();
     let opts = IrjpOptions {
         min_segment_fraction: a.min_segment_fraction,
     };

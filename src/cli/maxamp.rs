@@ -1,8 +1,7 @@
 //! `raygait maxamp`: the largest feasible flap amplitude of a skeleton, and,
 //! with `--gait`, the headroom of a given gait against it.
 
-use crate::cli::hydro::FlowArgs;
-use crate::cli::simulate::{load, SkeletonInput};
+use crate::cli::simulate::load;
 use clap::Args;
 use raygait::analysis::feasibility::FeasibilitySettings;
 use raygait::analysis::maxamp::{
@@ -13,6 +12,8 @@ use raygait::analysis::space::{GaitSpace, SpaceSpec};
 use raygait::model::gait::{Gait, GaitDeg};
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::{Limits, RegionSet};
+use raygait::request::Fin;
+use raygait::request::FlowSpec;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,7 +21,7 @@ use std::process::ExitCode;
 #[derive(Args)]
 pub struct MaxampArgs {
     #[command(flatten)]
-    input: SkeletonInput,
+    input: Fin,
     /// Region file of failure-strain limits.
     #[arg(long)]
     regions: PathBuf,
@@ -39,7 +40,7 @@ pub struct MaxampArgs {
     #[arg(long, default_value = "amplitude")]
     objective: String,
     #[command(flatten)]
-    flow: FlowArgs,
+    flow: FlowSpec,
     /// A gait to measure the headroom of (a `raygait fit --json` output, or
     /// JSON/TOML with the gait keys): its Nc, Ns, phase and up:down flap
     /// ratio are fixed, theta_max is searched, and the report adds how much

@@ -40,7 +40,9 @@ pub fn run_problem(
         }
     }
     if json {
-        println!("{}", raygait::studies::problem::run_problem_json(&lp)?);
+        let (report, notes) = raygait::studies::problem::run_problem_json(&lp)?;
+        print_lines(notes);
+        println!("{report}");
         return Ok(ExitCode::SUCCESS);
     }
     let unit = match lp.problem {
@@ -54,6 +56,35 @@ pub fn run_problem(
     });
     print_lines(lines?);
     Ok(ExitCode::SUCCESS)
+}
+
+/// Answers a request of the library (`raygait::request`) from the working
+/// folder: its notes on stderr, then its answer as JSON or as the human
+/// summary on stdout; exit code 3 with `strict` unless it succeeded.
+pub fn answer<R: raygait::request::Request>(request: &R, json: bool) -> anyhow::Result<ExitCode> {
+    answer_strict(request, json, false)
+}
+
+/// [`answer`], with `--strict`.
+pub fn answer_strict<R: raygait::request::Request>(
+    request: &R,
+    json: bool,
+    strict: bool,
+) -> anyhow::Result<ExitCode> {
+    use raygait::request::Answer;
+    let place = raygait::request::Place::cwd();
+    let outcome = raygait::request::answer(request, &place, &raygait::solvers::progress::quiet)?;
+    print_lines(outcome.notes);
+    if json {
+        println!("{}", raygait::request::to_json(&outcome.answer)?);
+    } else {
+        println!("{}", outcome.answer.human());
+    }
+    Ok(if strict && !outcome.answer.succeeded() {
+        ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 /// `path` with `.` and `name/..` removed, as the user would write it

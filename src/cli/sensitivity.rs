@@ -3,12 +3,13 @@
 
 use super::irjp::parse_pair;
 use super::progress::with_bar;
-use super::simulate::{load, SkeletonInput};
+use super::simulate::load;
 use clap::{Args, Subcommand};
 use raygait::analysis::sensitivity::sobol::{parse_ranges, Factor, MorrisSettings, SobolSettings};
 use raygait::analysis::sensitivity::{Base, FinSpec, LocalSettings, MapObjective, Output};
 use raygait::model::gait::Gait;
 use raygait::model::regions::RegionSet;
+use raygait::request::Fin;
 use raygait::studies::experiments::{
     default_oracle, global_base, run_local, run_morris, run_sobol,
 };
@@ -90,7 +91,7 @@ impl RegionArgs {
 #[derive(Args)]
 pub struct LocalArgs {
     #[command(flatten)]
-    input: SkeletonInput,
+    input: Fin,
     #[command(flatten)]
     gait: GaitArgs,
     #[command(flatten)]
@@ -223,7 +224,7 @@ pub fn run(c: SensitivityCmd) -> anyhow::Result<ExitCode> {
             let oracle = default_oracle(&settings.gait, settings.samples);
             let (rep, lines) = run_local(
                 &skel,
-                &a.input.skeleton,
+                a.input.file(),
                 &settings,
                 regions.as_ref().map(|(s, k)| (s, *k)),
                 oracle.as_ref(),

@@ -1,9 +1,10 @@
 //! `raygait skeleton`: generate synthetic skeletons, describe a skeleton.
 
-use super::simulate::{load, SkeletonInput};
+use super::simulate::load;
 use anyhow::Context;
 use clap::{Args, Subcommand};
 use raygait::io::write_atomic;
+use raygait::request::Fin;
 use raygait::synth::skeleton::{self as synth, Planform, SynthParams};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -13,7 +14,7 @@ pub enum SkeletonCmd {
     /// Generate a synthetic skeleton (see `data/skeletons/*.csv` headers).
     Synth(SynthArgs),
     /// Read, validate and describe a skeleton.
-    Info(SkeletonInput),
+    Info(Fin),
 }
 
 #[derive(Args)]
@@ -67,11 +68,11 @@ pub fn run(c: SkeletonCmd) -> anyhow::Result<ExitCode> {
     }
 }
 
-fn info(a: SkeletonInput) -> anyhow::Result<ExitCode> {
+fn info(a: Fin) -> anyhow::Result<ExitCode> {
     let (skel, _) = load(&a)?;
     println!(
         "{}: R = {}, S = {}, {} joints, {} links, chord {:.2} mm, span {:.2} mm, link area {:.0} mm^2",
-        a.skeleton.display(),
+        a.file().display(),
         skel.radials(),
         skel.max_segments(),
         (1..=skel.radials()).map(|r| skel.segments(r) + 1).sum::<usize>(),

@@ -2,13 +2,14 @@
 //! DeepLabCut) as the fit would.
 
 use super::gait::GaitArgs;
-use super::simulate::{load, SkeletonInput};
+use super::simulate::load;
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
 use raygait::io::track::read_track;
 use raygait::io::write_atomic;
 use raygait::model::skeleton::Skeleton;
 use raygait::model::track::{DlcConfig, Track, Vertical};
+use raygait::request::Fin;
 use raygait::synth::track::{synth_track, DlcSynth, SynthTrack, TrackSynth, DEFAULT_STATIONS};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -136,7 +137,7 @@ pub enum Format {
 #[derive(Args)]
 pub struct SynthArgs {
     #[command(flatten)]
-    input: SkeletonInput,
+    input: Fin,
     #[command(flatten)]
     gait: GaitArgs,
     /// Gait period (s).
@@ -257,7 +258,7 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
 fn synth_command(a: &SynthArgs, stations: &[f64]) -> String {
     let mut command = format!(
         "raygait track synth --skeleton {} --theta-max {} --nc {} --ns {} --delta {} --phase {} --period {} --stations {} --frames {} --cycles {} --noise {} --seed {}",
-        a.input.skeleton.display(),
+        a.input.file().display(),
         a.gait.theta_max,
         a.gait.nc,
         a.gait.ns,
@@ -300,7 +301,7 @@ fn synth_header(
         "SYNTHETIC fin-edge track: made by raygait from the kinematic model of Russo et al. (2015), not from video.".to_string(),
         format!(
             "skeleton {} (R = {}, S = {}, chord {:.1} mm); gait theta_max {} deg, Nc {}, Ns {}, delta {} deg, phase {} cycles; period {} s",
-            a.input.skeleton.display(),
+            a.input.file().display(),
             skel.radials(),
             skel.max_segments(),
             skel.chord(),

@@ -21,6 +21,7 @@
 //! [`OutputSet`], so the folder holds either the old set or the new one.
 
 pub mod envelope;
+pub mod gait;
 pub mod outputs;
 pub mod regions;
 pub mod report;

@@ -11,15 +11,16 @@ use crate::analysis::hydro::FlowConditions;
 use crate::analysis::maxamp::{
     maximize_goal, Goal, MaxAmpSettings, Model, Objective, SpaceSpec, Target,
 };
-use crate::analysis::report::SimulateSummary;
 use crate::error::{toml_error, Error, InputError, Result};
-use crate::io::report::{links_csv, positions_csv};
 use crate::io::track::read_track;
 use crate::io::OutputSet;
 use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
 use crate::model::regions::{Limits, RegionSet};
 use crate::model::track::DlcConfig;
+use crate::request::{
+    self, hydro::HydroRequest, simulate::SimulateRequest, Answer, Place, Request,
+};
 use crate::solvers::progress::{quiet, OnProgress};
 use crate::studies::file::ProblemFile;
 use serde::Deserialize;
@@ -30,8 +31,12 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
 pub enum Problem {
-    /// One skeleton under one gait.
-    Simulate(SimulateProblem),
+    /// One skeleton under one gait (read by [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Simulate(SimulateRequest),
+    /// The thrust and power of one gait (read by [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Hydro(HydroRequest),
     /// Every skeleton under every species' inputs (see [`crate::studies::swap`]).
     Swap(crate::studies::swap::SwapProblem),
     /// Tensile records to regional failure limits.
@@ -179,31 +184,6 @@ fn default_true() -> bool {
     true
 }
 
-/// `kind = "simulate"`: one skeleton under one gait.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SimulateProblem {
-    /// Free text shown in reports.
-    #[serde(default)]
-    pub title: String,
-    /// Skeleton joint table.
-    pub skeleton: PathBuf,
-    /// Flatness tolerance (mm); default 1% of the chord.
-    #[serde(default)]
-    pub max_rest_z: Option<f64>,
-    /// The gait.
-    pub gait: GaitDeg,
-    /// Samples per cycle.
-    #[serde(default = "default_steps")]
-    pub steps: usize,
-    /// Output folder.
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
-    /// Also write every joint position at every sample.
-    #[serde(default)]
-    pub positions_csv: bool,
-}
-
 fn default_steps() -> usize {
     100
 }
@@ -219,7 +199,18 @@ pub struct LoadedProblem {
 
 /// Parses problem TOML text; `file` labels errors.
 pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
-    let problem: Problem = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
+    #[derive(Deserialize)]
+    struct Kind {
+        kind: Option<String>,
+    }
+    let kind = toml::from_str::<Kind>(text)
+        .map_err(|e| toml_error(text, file, &e))?
+        .kind;
+    let problem = match kind.as_deref() {
+        Some(SimulateRequest::KIND) => Problem::Simulate(request::from_toml(text, file)?),
+        Some(HydroRequest::KIND) => Problem::Hydro(request::from_toml(text, file)?),
+        _ => toml::from_str(text).map_err(|e| toml_error(text, file, &e))?,
+    };
     Ok(LoadedProblem {
         problem,
         file: ProblemFile {
@@ -246,7 +237,8 @@ pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
 /// a coverage study and the cells of an envelope.
 pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<Vec<String>> {
     match &lp.problem {
-        Problem::Simulate(p) => run_simulate(lp, p),
+        Problem::Simulate(r) => run_request(lp, r),
+        Problem::Hydro(r) => run_request(lp, r),
         Problem::Swap(p) => crate::studies::swap::run_swap(&lp.file, p),
         Problem::Limits(p) => run_limits(lp, p),
         Problem::Maxamp(p) => run_maxamp(lp, p),
@@ -261,21 +253,25 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
     }
 }
 
-/// Runs a loaded problem whose kind has a JSON report (`findings`) and
-/// returns that report, for `raygait run --json`; refuses the other kinds,
-/// which write their JSON to their output folder.
-pub fn run_problem_json(lp: &LoadedProblem) -> Result<String> {
+/// Runs a loaded problem whose kind has a JSON report and returns that
+/// report with the run's notes (`warning: ...`, `wrote PATH`), for
+/// `raygait run --json`: the same object as the command's `--json` for
+/// the request kinds, `{"findings": [...]}` for `findings`. Refuses the
+/// other kinds, which write their JSON to their output folder.
+pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
     match &lp.problem {
+        Problem::Simulate(r) => request_json(lp, r),
+        Problem::Hydro(r) => request_json(lp, r),
         Problem::Findings(p) => {
             let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
-            crate::studies::experiments::json(&report)
+            Ok((crate::studies::experiments::json(&report)?, Vec::new()))
         }
         _ => Err(Error::input(
             &lp.file.path,
             None,
             InputError::other(
                 None,
-                "`run --json` prints the report of `kind = \"findings\"` only; this kind writes its JSON to its output folder",
+                "`run --json` prints the report of the request kinds (simulate, hydro) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
             ),
         )),
     }
@@ -666,31 +662,34 @@ fn run_envelope(
     Ok(lines)
 }
 
-fn run_simulate(lp: &LoadedProblem, p: &SimulateProblem) -> Result<Vec<String>> {
-    let (skel, mut lines) = lp.file.skeleton("skeleton", &p.skeleton, p.max_rest_z)?;
-    let gait: Gait = p.gait.into();
-    let opts = EvalOptions {
-        derivatives: false,
-        record: p.positions_csv,
-    };
-    let dir = lp.file.output_dir(&p.output_dir);
-    let out = OutputSet::open(&dir)?;
-    lines.extend(out.warning_lines());
-    let mut ws = Workspace::uniform(&skel, p.steps, opts)?;
-    evaluate(&skel, &mut ws, &gait)?;
-    let summary = SimulateSummary::new(&skel, &ws, &gait);
-    let json = serde_json::to_string_pretty(&summary)
-        .map_err(|e| Error::setting("summary", e.to_string()))?;
-    out.write("summary.json", json.as_bytes())?;
-    out.write("links.csv", links_csv(&skel, &ws).as_bytes())?;
-    if p.positions_csv {
-        out.write("positions.csv", positions_csv(&skel, &ws).as_bytes())?;
+/// A request kind of problem: its notes, the problem's title, the
+/// answer's summary and the `wrote` lines, in the order the command line
+/// prints them.
+fn run_request<R: Request>(lp: &LoadedProblem, r: &R) -> Result<Vec<String>> {
+    let outcome = request::answer(r, &Place::problem(&lp.file.path), &quiet)?;
+    let (wrote, mut lines): (Vec<String>, Vec<String>) = outcome
+        .notes
+        .into_iter()
+        .partition(|l| l.starts_with("wrote "));
+    if let Some(title) = title_of(r) {
+        lines.push(title);
     }
-    out.commit()?;
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
-    lines.push(summary.human());
-    lines.push(format!("wrote {}", dir.display()));
+    lines.push(outcome.answer.human());
+    lines.extend(wrote);
     Ok(lines)
+}
+
+/// The title of a request, when it has a non-empty one.
+fn title_of<R: Request>(r: &R) -> Option<String> {
+    serde_json::to_value(r)
+        .ok()?
+        .get("title")?
+        .as_str()
+        .filter(|t| !t.is_empty())
+        .map(str::to_string)
+}
+
+fn request_json<R: Request>(lp: &LoadedProblem, r: &R) -> Result<(String, Vec<String>)> {
+    let outcome = request::answer(r, &Place::problem(&lp.file.path), &quiet)?;
+    Ok((request::to_json(&outcome.answer)?, outcome.notes))
 }

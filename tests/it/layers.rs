@@ -11,7 +11,7 @@ use std::path::Path;
 /// on its own layer; layers of equal rank may not depend on each other.
 /// `prelude` is the library's front door: it re-exports from the layers and
 /// nothing inside the crate may use it.
-const RANKS: [(&str, u32); 11] = [
+const RANKS: [(&str, u32); 12] = [
     ("error", 0),
     ("solvers", 1),
     ("model", 2),
@@ -20,9 +20,10 @@ const RANKS: [(&str, u32); 11] = [
     ("analysis", 4),
     ("io", 5),
     ("plot", 6),
-    ("studies", 7),
-    ("cli", 8),
-    ("prelude", 9),
+    ("request", 7),
+    ("studies", 8),
+    ("cli", 9),
+    ("prelude", 10),
 ];
 
 fn rank(layer: &str) -> Option<u32> {

@@ -10,6 +10,7 @@ mod coverage;
 mod deprecated;
 mod docs;
 mod domain;
+mod doors;
 mod envelope;
 mod envelope_objective;
 mod failure_map;

@@ -1,0 +1,353 @@
+//! The pieces several requests share, each one type: the fin, the limits,
+//! the gait, the flow and the report folder. A piece is flattened into
+//! every request that takes it, in clap and in serde alike, so its flags,
+//! keys, defaults and help are written here once.
+
+use super::Place;
+use crate::analysis::hydro::{FlowConditions, SEA_WATER_DENSITY};
+use crate::error::{Error, Result};
+use crate::io::gait::{read_gait, GaitFile};
+use crate::io::skeleton::read_skeleton;
+use crate::model::gait::GaitDeg;
+use crate::model::regions::{Limits, RegionSet};
+use crate::model::skeleton::{Skeleton, SkeletonOptions};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The fin: a skeleton joint table and how to read it.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, clap::Args)]
+#[serde(default)]
+pub struct Fin {
+    /// Joint table CSV (`radial,joint,x,y,z`, mm).
+    #[arg(long, required = true)]
+    pub skeleton: Option<PathBuf>,
+    /// Largest |rest z| (mm) flattened with a warning; larger is refused.
+    /// Default: 1% of the chord.
+    #[arg(long, allow_hyphen_values = true)]
+    pub max_rest_z: Option<f64>,
+    /// Radials that cross each other in the rest pose are a warning, not an
+    /// error.
+    #[arg(long)]
+    pub allow_crossing_radials: bool,
+}
+
+impl Fin {
+    /// The reading options.
+    pub fn options(&self) -> SkeletonOptions {
+        SkeletonOptions {
+            max_rest_z: self.max_rest_z,
+            allow_crossing: self.allow_crossing_radials,
+        }
+    }
+
+    /// Reads the skeleton; its warnings come back as `warning: ...` lines.
+    pub fn load(&self, at: &Place) -> Result<(Skeleton, Vec<String>)> {
+        let path = self.skeleton.as_deref().ok_or_else(|| {
+            Error::setting("skeleton", "name the skeleton's joint table (a CSV file)")
+        })?;
+        let (skel, warnings) = read_skeleton(&at.input("skeleton", path)?, self.options())?;
+        Ok((
+            skel,
+            warnings.iter().map(|w| format!("warning: {w}")).collect(),
+        ))
+    }
+
+    /// The skeleton file named (empty when none is: clap requires one on
+    /// the command line).
+    pub fn file(&self) -> &Path {
+        self.skeleton.as_deref().unwrap_or(Path::new(""))
+    }
+
+    /// The skeleton file's stem, for titles (`fin` when none is named).
+    pub fn name(&self) -> String {
+        self.skeleton
+            .as_deref()
+            .and_then(Path::file_stem)
+            .map_or_else(|| "fin".into(), |s| s.to_string_lossy().into_owned())
+    }
+}
+
+/// The strain limits: a region file and the level k.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, clap::Args)]
+#[serde(default)]
+pub struct LimitsSpec {
+    /// Region file of failure-strain limits (adds the feasibility verdict;
+    /// a fit or a search stays within them).
+    #[arg(long)]
+    pub regions: Option<PathBuf>,
+    /// Level k: a link is within its limit when its peak strain is at most
+    /// mean - k*SD of its region.
+    #[arg(
+        long,
+        default_value_t,
+        allow_hyphen_values = true,
+        requires = "regions"
+    )]
+    pub level: f64,
+}
+
+impl LimitsSpec {
+    /// Refuses a non-finite level.
+    pub fn validate(&self) -> Result<()> {
+        finite("level", self.level)
+    }
+
+    /// The region set, when a region file is named.
+    pub fn regions(&self, at: &Place) -> Result<Option<RegionSet>> {
+        self.regions
+            .as_deref()
+            .map(|p| RegionSet::read(&at.input("regions", p)?))
+            .transpose()
+    }
+
+    /// The limits of `set` on `skel` at this level.
+    pub fn limits(&self, skel: &Skeleton, set: &RegionSet) -> Result<Limits> {
+        Limits::new(skel, set, self.level)
+    }
+}
+
+/// The gait of a request: a gait file, an inline gait table (problem
+/// files), or the four inputs and the phase.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, clap::Args)]
+#[serde(default)]
+pub struct GaitSpec {
+    /// Gait file: a `raygait fit --json` output, or JSON/TOML with
+    /// `theta_max_deg`, `nc`, `ns`, `delta_deg` and optionally `phase`
+    /// (`theta_max` and `delta` are equal aliases), at the top level or
+    /// under `fit` or `gait`. Instead of the gait flags.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["theta_max", "nc", "ns", "delta", "phase"])]
+    pub gait: Option<GaitRef>,
+    /// Amplitude of oscillation theta_max (degrees).
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "gait", requires_all = ["nc", "ns", "delta"])]
+    #[serde(alias = "theta_max_deg")]
+    pub theta_max: Option<f64>,
+    /// Chord-wise travelling wave number Nc.
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "gait", requires_all = ["theta_max", "ns", "delta"])]
+    pub nc: Option<f64>,
+    /// Span-wise travelling wave number Ns.
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "gait", requires_all = ["theta_max", "nc", "delta"])]
+    pub ns: Option<f64>,
+    /// Asymmetric shift delta (degrees).
+    #[arg(long, allow_hyphen_values = true, required_unless_present = "gait", requires_all = ["theta_max", "nc", "ns"])]
+    #[serde(alias = "delta_deg")]
+    pub delta: Option<f64>,
+    /// Phase offset (cycles; for a track, at t = 0) [default: 0].
+    #[arg(long, allow_hyphen_values = true)]
+    pub phase: Option<f64>,
+}
+
+/// A gait given by reference: a file, or (in a problem file) a table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum GaitRef {
+    /// A gait file (see [`crate::io::gait`]).
+    File(PathBuf),
+    /// The gait itself (degrees, cycles).
+    Inline(GaitDeg),
+}
+
+/// A path is a file; a table is the gait itself, read with
+/// [`GaitDeg`]'s own rules (so a missing key is named).
+impl<'de> Deserialize<'de> for GaitRef {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = GaitRef;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "a gait file's path, or a gait table (theta_max_deg, nc, ns, delta_deg, phase)",
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> std::result::Result<GaitRef, E> {
+                Ok(GaitRef::File(PathBuf::from(v)))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> std::result::Result<GaitRef, A::Error> {
+                GaitDeg::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(GaitRef::Inline)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl std::str::FromStr for GaitRef {
+    type Err = std::convert::Infallible;
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
+        Ok(GaitRef::File(PathBuf::from(s)))
+    }
+}
+
+impl GaitSpec {
+    /// The gait given as its inputs (degrees, cycles).
+    pub fn inline(g: GaitDeg) -> GaitSpec {
+        GaitSpec {
+            gait: Some(GaitRef::Inline(g)),
+            ..GaitSpec::default()
+        }
+    }
+
+    fn flags(&self) -> [Option<f64>; 4] {
+        [self.theta_max, self.nc, self.ns, self.delta]
+    }
+
+    /// Refuses a gait given twice, half given, not given, or not finite.
+    pub fn validate(&self) -> Result<()> {
+        let given = self.flags().iter().filter(|v| v.is_some()).count();
+        match (&self.gait, given) {
+            (Some(_), 0) if self.phase.is_none() => {}
+            (Some(_), _) => {
+                return Err(Error::setting(
+                    "gait",
+                    "give the gait once: a gait file (or table), or theta_max, nc, ns and delta",
+                ))
+            }
+            (None, 4) => {}
+            (None, _) => {
+                return Err(Error::setting(
+                    "gait",
+                    "give the gait: --gait FILE, or --theta-max, --nc, --ns and --delta (degrees)",
+                ))
+            }
+        }
+        let names = ["theta_max", "nc", "ns", "delta", "phase"];
+        let values = match &self.gait {
+            Some(GaitRef::Inline(g)) => [g.theta_max_deg, g.nc, g.ns, g.delta_deg, g.phase],
+            _ => {
+                let [t, nc, ns, d] = self.flags().map(|v| v.unwrap_or(0.0));
+                [t, nc, ns, d, self.phase.unwrap_or(0.0)]
+            }
+        };
+        names
+            .iter()
+            .zip(values)
+            .try_for_each(|(name, v)| finite(name, v))
+    }
+
+    /// The gait, and its covariance when a gait file carries one.
+    pub fn load(&self, at: &Place) -> Result<GaitFile> {
+        match &self.gait {
+            Some(GaitRef::File(p)) => read_gait(&at.input("gait", p)?),
+            Some(GaitRef::Inline(g)) => Ok(GaitFile {
+                gait: *g,
+                covariance: None,
+            }),
+            None => {
+                self.validate()?;
+                let [t, nc, ns, d] = self.flags().map(|v| v.unwrap_or(0.0));
+                Ok(GaitFile {
+                    gait: GaitDeg {
+                        theta_max_deg: t,
+                        nc,
+                        ns,
+                        delta_deg: d,
+                        phase: self.phase.unwrap_or(0.0),
+                    },
+                    covariance: None,
+                })
+            }
+        }
+    }
+}
+
+/// The flow a gait swims in. Speed and frequency come together or not at
+/// all; the density defaults to sea water's.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, clap::Args)]
+#[serde(default)]
+pub struct FlowSpec {
+    /// Swimming speed U (m/s).
+    #[arg(long, requires = "frequency")]
+    pub speed: Option<f64>,
+    /// Fin-beat frequency f (Hz).
+    #[arg(long, requires = "speed")]
+    pub frequency: Option<f64>,
+    /// Fluid density (kg/m^3) [default: sea water, 1025].
+    #[arg(long, requires = "speed")]
+    pub density: Option<f64>,
+}
+
+impl FlowSpec {
+    /// The flow conditions when given (checked where they are used).
+    pub fn flow(&self) -> Option<FlowConditions> {
+        Some(FlowConditions {
+            speed: self.speed?,
+            frequency: self.frequency?,
+            density: self.density.unwrap_or(SEA_WATER_DENSITY),
+        })
+    }
+
+    /// The flow, which the question needs.
+    pub fn required(&self) -> Result<FlowConditions> {
+        let flow = self.flow().ok_or_else(|| {
+            Error::setting(
+                "speed",
+                "give the flow: --speed U (m/s) and --frequency F (Hz)",
+            )
+        })?;
+        flow.validate()?;
+        Ok(flow)
+    }
+}
+
+/// The report folder of a request and the title shown in its reports.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, clap::Args)]
+#[serde(default)]
+pub struct Report {
+    /// Free text shown first in the report.
+    #[arg(long)]
+    pub title: Option<String>,
+    /// Write the answer's files into this folder (the JSON, tables and
+    /// figures, as one set). In a problem file it defaults to
+    /// `out/<problem name>`.
+    #[arg(long = "out", value_name = "DIR")]
+    #[serde(rename = "out", alias = "output_dir")]
+    pub out: Option<PathBuf>,
+}
+
+/// An output that names its own file, or (`true` in a problem file) goes
+/// into the report folder under its usual name.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PathOrFlag {
+    /// Into the report folder.
+    Flag(bool),
+    /// This file.
+    Path(PathBuf),
+}
+
+impl std::str::FromStr for PathOrFlag {
+    type Err = std::convert::Infallible;
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
+        Ok(PathOrFlag::Path(PathBuf::from(s)))
+    }
+}
+
+impl PathOrFlag {
+    /// The file it names in `folder` under `name`, or its own path.
+    pub fn target(
+        opt: &Option<PathOrFlag>,
+        at: &Place,
+        folder: Option<&Path>,
+        name: &str,
+    ) -> Option<PathBuf> {
+        match opt {
+            Some(PathOrFlag::Path(p)) => Some(at.resolve(p)),
+            Some(PathOrFlag::Flag(true)) => folder.map(|d| d.join(name)),
+            _ => None,
+        }
+    }
+}
+
+/// Refuses a non-finite `value` of setting `item`.
+pub(crate) fn finite(item: &str, value: f64) -> Result<()> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::setting(
+            item,
+            format!("{value} is not a finite number"),
+        ))
+    }
+}

@@ -1,0 +1,135 @@
+//! Where a request's paths resolve, and where its report folder goes.
+
+use super::{Fin, LimitsSpec};
+use crate::error::{Error, InputError, Result};
+use crate::model::regions::RegionSet;
+use crate::model::skeleton::Skeleton;
+use crate::model::track::Track;
+use std::path::{Path, PathBuf};
+
+/// Where a request runs: the working folder (the command line, Python) or
+/// a problem file's folder, against which the paths it names resolve.
+#[derive(Debug, Clone, Default)]
+pub struct Place {
+    /// The problem file, when the request came from one.
+    file: Option<PathBuf>,
+    /// Inputs already in memory (Python's objects), used instead of the
+    /// files a request names.
+    skeleton: Option<Skeleton>,
+    regions: Option<RegionSet>,
+    track: Option<Track>,
+}
+
+impl Place {
+    /// The working folder: paths are used as given.
+    pub fn cwd() -> Place {
+        Place::default()
+    }
+
+    /// A problem file: paths resolve against its folder, and the report
+    /// folder defaults to `out/<stem>`.
+    pub fn problem(file: &Path) -> Place {
+        Place {
+            file: Some(file.to_path_buf()),
+            ..Place::default()
+        }
+    }
+
+    /// This place with a skeleton in memory, used instead of the request's
+    /// skeleton file.
+    pub fn with_skeleton(mut self, skel: Skeleton) -> Place {
+        self.skeleton = Some(skel);
+        self
+    }
+
+    /// This place with a region set in memory, used instead of the
+    /// request's region file.
+    pub fn with_regions(mut self, set: RegionSet) -> Place {
+        self.regions = Some(set);
+        self
+    }
+
+    /// This place with a track in memory, used instead of the request's
+    /// track file.
+    pub fn with_track(mut self, track: Track) -> Place {
+        self.track = Some(track);
+        self
+    }
+
+    /// The request's skeleton: the one in memory, or its file read (with
+    /// its warnings as `warning: ...` lines).
+    pub fn skeleton(&self, fin: &Fin) -> Result<(Skeleton, Vec<String>)> {
+        match &self.skeleton {
+            Some(s) => Ok((s.clone(), Vec::new())),
+            None => fin.load(self),
+        }
+    }
+
+    /// The request's region set: the one in memory, or its file read, or
+    /// none when neither is given.
+    pub fn regions(&self, limits: &LimitsSpec) -> Result<Option<RegionSet>> {
+        match &self.regions {
+            Some(r) => Ok(Some(r.clone())),
+            None => limits.regions(self),
+        }
+    }
+
+    /// The request's region set, which the question needs.
+    pub fn required_regions(&self, limits: &LimitsSpec) -> Result<RegionSet> {
+        self.regions(limits)?.ok_or_else(|| {
+            Error::setting("regions", "name the region file of failure-strain limits")
+        })
+    }
+
+    /// The track in memory, if any.
+    pub fn track(&self) -> Option<&Track> {
+        self.track.as_ref()
+    }
+
+    /// The problem file, if any.
+    pub fn file(&self) -> Option<&Path> {
+        self.file.as_deref()
+    }
+
+    /// A path named in the request.
+    pub fn resolve(&self, p: &Path) -> PathBuf {
+        match self.file.as_deref().and_then(Path::parent) {
+            Some(dir) if p.is_relative() => dir.join(p),
+            _ => p.to_path_buf(),
+        }
+    }
+
+    /// An input file named by key `item`. In a problem file a missing one
+    /// is refused here, naming the problem and the key; on the command line
+    /// the reader names the file itself.
+    pub fn input(&self, item: &str, p: &Path) -> Result<PathBuf> {
+        let full = self.resolve(p);
+        match &self.file {
+            Some(problem) if !full.is_file() => Err(Error::input(
+                problem,
+                None,
+                InputError::MissingFile {
+                    item: item.into(),
+                    target: full.display().to_string(),
+                    reason: "no such file".into(),
+                },
+            )),
+            _ => Ok(full),
+        }
+    }
+
+    /// The report folder: `out` if given; else, for a problem file,
+    /// `out/<stem>`; else none.
+    pub fn output_dir(&self, out: &Option<PathBuf>) -> Option<PathBuf> {
+        match (out, &self.file) {
+            (Some(d), _) => Some(self.resolve(d)),
+            (None, Some(f)) => Some(
+                PathBuf::from("out").join(
+                    f.file_stem()
+                        .map_or_else(|| "problem".into(), |s| s.to_string_lossy().into_owned()),
+                ),
+            ),
+            (None, None) => None,
+        }
+    }
+}

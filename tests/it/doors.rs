@@ -1,0 +1,231 @@
+//! The doors agree: the command line's `--json`, `raygait run` of a
+//! problem file with the same inputs, and the library's request answer
+//! give the same object, on a skeleton that is not shipped (synthesized
+//! here); the clap defaults are the requests' own defaults; a request's
+//! problem file refuses unknown keys and keeps the line of a bad value.
+
+use crate::common::{raygait, shipped, temp_dir};
+use clap::Parser;
+use raygait::request::hydro::HydroRequest;
+use raygait::request::simulate::SimulateRequest;
+use raygait::request::{self, allowed_keys, from_toml, Place, Request};
+use std::path::{Path, PathBuf};
+
+/// A folder with a synthetic skeleton that no file of the checkout holds
+/// (a narrower cownose with more radials and another joint pattern).
+fn unshipped(name: &str) -> (PathBuf, PathBuf) {
+    let dir = temp_dir(name);
+    let skel = dir.join("fin.csv");
+    let (code, _, err) = raygait(
+        &[
+            "skeleton",
+            "synth",
+            "--preset",
+            "cownose",
+            "--radials",
+            "24",
+            "--span",
+            "240",
+            "--irjp-alpha",
+            "12",
+            "--out",
+            skel.to_str().unwrap(),
+        ],
+        Some(&dir),
+    );
+    assert_eq!(code, 0, "{err}");
+    (dir, skel)
+}
+
+fn json(text: &str) -> serde_json::Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
+}
+
+/// The answer of the library's request read from the problem text.
+fn library<R: Request>(problem: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(problem).expect("problem");
+    let r: R = from_toml(&text, problem).unwrap_or_else(|e| panic!("{e}"));
+    let outcome = request::answer(
+        &r,
+        &Place::problem(problem),
+        &raygait::solvers::progress::quiet,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    json(&request::to_json(&outcome.answer).expect("json"))
+}
+
+/// The three doors on one question: `cli` args, a problem file of `body`.
+fn three_doors<R: Request>(dir: &Path, cli: &[&str], body: &str) -> serde_json::Value {
+    let (code, out, err) = raygait(cli, Some(dir));
+    assert_eq!(code, 0, "{err}");
+    let problem = dir.join(format!("{}.toml", R::KIND));
+    std::fs::write(&problem, format!("kind = \"{}\"\n{body}", R::KIND)).expect("write");
+    let (code, run, err) = raygait(&["run", problem.to_str().unwrap(), "--json"], Some(dir));
+    assert_eq!(code, 0, "{err}");
+    let (cli, run) = (json(&out), json(&run));
+    assert_eq!(cli, run, "the CLI and `raygait run` differ");
+    assert_eq!(
+        cli,
+        library::<R>(&problem),
+        "the CLI and the library differ"
+    );
+    cli
+}
+
+#[test]
+fn simulate_answers_alike_through_every_door() {
+    let (dir, skel) = unshipped("doors-simulate");
+    let regions = shipped("data/regions/cownose.toml");
+    let (s, r) = (skel.to_str().unwrap(), regions.to_str().unwrap());
+    let cli = [
+        "simulate",
+        "--skeleton",
+        s,
+        "--regions",
+        r,
+        "--level",
+        "1",
+        "--theta-max",
+        "1.2",
+        "--nc",
+        "0.3",
+        "--ns",
+        "0.1",
+        "--delta",
+        "0.4",
+        "--phase",
+        "0.25",
+        "--steps",
+        "64",
+        "--json",
+    ];
+    let body = format!(
+        "skeleton = '{s}'\nregions = '{r}'\nlevel = 1\ntheta_max = 1.2\nnc = 0.3\nns = 0.1\ndelta = 0.4\nphase = 0.25\nsteps = 64\n"
+    );
+    let answer = three_doors::<SimulateRequest>(&dir, &cli, &body);
+    assert_eq!(answer["radials"], 24);
+    assert_eq!(answer["samples"], 64);
+    assert_eq!(answer["level"], 1.0);
+    assert!(
+        answer["feasibility"]["feasible_probability"].is_number(),
+        "{answer}"
+    );
+}
+
+#[test]
+fn hydro_answers_alike_through_every_door() {
+    let (dir, skel) = unshipped("doors-hydro");
+    let s = skel.to_str().unwrap();
+    let cli = [
+        "hydro",
+        "--skeleton",
+        s,
+        "--theta-max",
+        "1.45",
+        "--nc",
+        "0.2",
+        "--ns",
+        "0.2",
+        "--delta",
+        "0.5",
+        "--speed",
+        "0.6",
+        "--frequency",
+        "1.3",
+        "--strips",
+        "12",
+        "--json",
+    ];
+    let body = format!(
+        "skeleton = '{s}'\ntheta_max = 1.45\nnc = 0.2\nns = 0.2\ndelta = 0.5\nspeed = 0.6\nfrequency = 1.3\nstrips = 12\n"
+    );
+    let answer = three_doors::<HydroRequest>(&dir, &cli, &body);
+    assert_eq!(answer["speed_m_s"], 0.6);
+    assert_eq!(answer["density_kg_m3"], 1025.0);
+    assert!(
+        answer["thrust_n"].as_f64().is_some_and(f64::is_finite),
+        "{answer}"
+    );
+}
+
+/// The request and a clap parser over it, as `cli/` flattens it.
+#[derive(Parser)]
+struct Flags<R: clap::Args> {
+    #[command(flatten)]
+    request: R,
+}
+
+#[test]
+fn clap_defaults_are_the_request_defaults() {
+    let sim =
+        Flags::<SimulateRequest>::parse_from(["t", "--skeleton", "a.csv", "--gait", "g.json"]);
+    let mut expected = SimulateRequest::default();
+    expected.fin.skeleton = Some("a.csv".into());
+    expected.gait.gait = Some("g.json".parse().expect("path"));
+    assert_eq!(sim.request, expected);
+    let hydro = Flags::<HydroRequest>::parse_from(["t", "--skeleton", "a.csv", "--gait", "g.json"]);
+    let mut expected = HydroRequest::default();
+    expected.fin.skeleton = Some("a.csv".into());
+    expected.gait.gait = Some("g.json".parse().expect("path"));
+    assert_eq!(hydro.request, expected);
+}
+
+#[test]
+fn problem_keys_are_the_long_flags_in_snake_case() {
+    let flags: Vec<String> = <Flags<SimulateRequest> as clap::CommandFactory>::command()
+        .get_arguments()
+        .filter_map(|a| a.get_long().map(|l| l.replace('-', "_")))
+        .collect();
+    let keys = allowed_keys::<SimulateRequest>();
+    let mut a = flags.clone();
+    a.sort();
+    let mut b = keys.clone();
+    b.sort();
+    assert_eq!(a, b, "flags {flags:?} against keys {keys:?}");
+}
+
+#[test]
+fn a_problem_refuses_an_unknown_key_and_keeps_a_bad_value_s_line() {
+    let file = Path::new("p.toml");
+    let e = from_toml::<HydroRequest>("kind = \"hydro\"\nspeed = 1\nsped = 2\n", file)
+        .expect_err("unknown key")
+        .to_string();
+    assert!(e.starts_with("p.toml:3: unknown key `sped`"), "{e}");
+    assert!(e.contains("`speed`"), "{e}");
+    let e = from_toml::<HydroRequest>("kind = \"hydro\"\n\nnc = \"x\"\n", file)
+        .expect_err("bad value in a piece")
+        .to_string();
+    assert!(e.starts_with("p.toml:3:"), "{e}");
+    let e = from_toml::<SimulateRequest>("steps = -1\n", file)
+        .expect_err("bad count")
+        .to_string();
+    assert!(e.starts_with("p.toml:1:"), "{e}");
+}
+
+#[test]
+fn a_gait_given_twice_or_half_is_refused() {
+    let file = Path::new("p.toml");
+    let twice = from_toml::<SimulateRequest>(
+        "skeleton = 'a.csv'\ngait = 'g.json'\ntheta_max = 1\nnc = 0\nns = 0\ndelta = 0\n",
+        file,
+    )
+    .expect("reads");
+    assert!(twice
+        .validate()
+        .expect_err("twice")
+        .to_string()
+        .contains("give the gait once"));
+    let half = from_toml::<SimulateRequest>("theta_max = 1\nnc = 0\n", file).expect("reads");
+    assert!(half
+        .validate()
+        .expect_err("half")
+        .to_string()
+        .contains("give the gait"));
+    let nan = from_toml::<SimulateRequest>("theta_max = nan\nnc = 0\nns = 0\ndelta = 0\n", file)
+        .expect("reads");
+    assert!(nan
+        .validate()
+        .expect_err("nan")
+        .to_string()
+        .contains("theta_max"));
+}
