@@ -5,6 +5,8 @@ use nalgebra::Point3;
 use raygait::io::skeleton::read_skeleton;
 use raygait::model::skeleton::{Skeleton, SkeletonOptions};
 use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The repository root.
 pub fn root() -> PathBuf {
@@ -41,12 +43,57 @@ pub fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
-/// Runs the raygait binary; returns (exit code, stdout, stderr).
+/// Shipped folders a command may name relative to the repository root,
+/// linked into every [`sandbox`]: read through the link, never written.
+const LINKED: [&str; 2] = ["data", "tests/data"];
+
+/// Shipped folders copied into every [`sandbox`], not linked: a problem
+/// file resolves its outputs against its own folder (`output_dir =
+/// "../out/x"`), which through a link would land in the checkout.
+const COPIED: [&str; 1] = ["problems"];
+
+/// A fresh temporary folder that stands in for the repository root: the
+/// shipped inputs at their usual relative paths ([`LINKED`], [`COPIED`]),
+/// and nothing else, so what a command run in it writes stays in it.
+pub fn sandbox(name: &str) -> PathBuf {
+    let dir = temp_dir(name);
+    for rel in LINKED {
+        let link = dir.join(rel);
+        if let Some(parent) = link.parent() {
+            std::fs::create_dir_all(parent).expect("sandbox dir");
+        }
+        std::os::unix::fs::symlink(shipped(rel), &link).expect("sandbox link");
+    }
+    for rel in COPIED {
+        copy_tree(&shipped(rel), &dir.join(rel));
+    }
+    dir
+}
+
+/// A fresh [`sandbox`] of its own for each call, so runs share nothing.
+pub fn fresh_sandbox() -> PathBuf {
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    sandbox(&format!("run-{}", NEXT.fetch_add(1, Ordering::Relaxed)))
+}
+
+/// The raygait binary, to be run in `cwd`.
+pub fn raygait_in(cwd: &Path) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_raygait"));
+    cmd.current_dir(cwd);
+    cmd
+}
+
+/// Runs the raygait binary in `cwd`, or when that is None in a
+/// [`fresh_sandbox`] (removed afterwards: none of its files is returned);
+/// returns (exit code, stdout, stderr). No run writes into the checkout.
 pub fn raygait(args: &[&str], cwd: Option<&Path>) -> (i32, String, String) {
-    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_raygait"));
-    cmd.args(args);
-    cmd.current_dir(cwd.map_or_else(root, Path::to_path_buf));
-    let out = cmd.output().expect("run raygait");
+    let scratch = cwd.is_none().then(fresh_sandbox);
+    let dir = cwd.or(scratch.as_deref()).expect("a folder to run in");
+    let out = raygait_in(dir).args(args).output().expect("run raygait");
+    if let Some(s) = scratch {
+        // Removes the links, not what they point to.
+        let _ = std::fs::remove_dir_all(s);
+    }
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),

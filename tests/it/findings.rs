@@ -136,8 +136,7 @@ criterion = [{ quantity = "exceed_area_fraction", op = "at_most", value = 0.1 }]
 
 #[test]
 fn run_json_is_refused_for_a_kind_without_a_json_report() {
-    let p = shipped("problems/paper/swap.toml");
-    let (code, stdout, stderr) = raygait(&["run", p.to_str().expect("path"), "--json"], None);
+    let (code, stdout, stderr) = raygait(&["run", "problems/paper/swap.toml", "--json"], None);
     assert_eq!(code, 1, "{stdout}");
     assert!(stderr.contains("kind = \"findings\""), "{stderr}");
 }
@@ -207,8 +206,8 @@ fn every_shipped_finding_holds_on_the_reconstructed_specimens_but_part_2_of_figu
     let target = by_id("transplant_amplitude")["measured"]["target_mm"]
         .as_f64()
         .expect("mm");
-    let transplant = shipped("problems/paper/transplant.toml");
-    let (code, stdout, stderr) = raygait(&["run", transplant.to_str().expect("path")], None);
+    // In a sandbox: the study's outputs (`../../out/transplant`) land there.
+    let (code, stdout, stderr) = raygait(&["run", "problems/paper/transplant.toml"], None);
     assert_eq!(code, 0, "{stderr}");
     assert!(
         stdout.contains(&format!("max z {target:6.2} mm")),

@@ -931,6 +931,7 @@ fn fit_spins_on_a_terminal_and_stays_quiet_in_a_pipe() {
     let run = std::process::Command::new("script")
         .args(["-qec", &command])
         .arg(&log)
+        .current_dir(&dir)
         .output()
         .expect("script runs");
     assert!(run.status.success(), "{run:?}");

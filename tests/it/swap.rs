@@ -211,12 +211,7 @@ fn run_scale_flag_overrides_the_files_shared_scale() {
     let differ = default.iter().filter(|(k, v)| per_map[*k] != **v).count();
     assert!(differ > 0, "per-map scales change at least one map");
     let (code, _, err) = raygait(
-        &[
-            "run",
-            shipped("problems/cownose.toml").to_str().unwrap(),
-            "--scale",
-            "per-map",
-        ],
+        &["run", "problems/cownose.toml", "--scale", "per-map"],
         None,
     );
     assert_ne!(code, 0);

@@ -13,9 +13,9 @@
 //! matrix is behind `#[ignore]`:
 //! `cargo test --release --test it robust::cli_props -- --ignored`.
 
-use crate::common::{root, temp_dir};
+use crate::common::{fresh_sandbox, raygait, raygait_in, root, temp_dir};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -180,28 +180,11 @@ fn probe_dir() -> &'static Path {
     DIR.get_or_init(|| temp_dir("cli-props-probe"))
 }
 
-fn output(args: &[&str]) -> (i32, String, String) {
-    output_in(args, &root())
-}
-
-fn output_in(args: &[&str], cwd: &Path) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_raygait"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run raygait");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
 /// The subcommands of `path` (a command line prefix) from its `--help`.
 fn subcommands(path: &[String]) -> Vec<String> {
     let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
     args.push("--help");
-    let (_, help, _) = output(&args);
+    let (_, help, _) = raygait(&args, None);
     let Some(list) = help.split("Commands:\n").nth(1) else {
         return Vec::new();
     };
@@ -237,7 +220,7 @@ fn commands() -> Vec<Vec<String>> {
 fn flags(path: &[String]) -> Vec<String> {
     let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
     args.push("--help");
-    let (_, help, _) = output(&args);
+    let (_, help, _) = raygait(&args, None);
     let options = help.split("Options:\n").nth(1).unwrap_or("");
     options
         .lines()
@@ -262,7 +245,7 @@ fn numeric_flags(path: &[String]) -> Vec<String> {
             let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
             let probe = format!("{f}=abc");
             args.push(&probe);
-            let (code, _, err) = output_in(&args, probe_dir());
+            let (code, _, err) = raygait(&args, Some(probe_dir()));
             code == 2 && err.contains("invalid value 'abc'") && !err.contains("possible values")
         })
         .collect()
@@ -308,9 +291,9 @@ fn check(case: &Case, dir: &Path, n: usize) -> Option<String> {
     std::fs::create_dir_all(&out).expect("out dir");
     let args = args_of(case, &out);
     let (so, se) = (out.join("stdout"), out.join("stderr"));
-    let mut child = Command::new(env!("CARGO_BIN_EXE_raygait"))
+    let cwd = fresh_sandbox();
+    let mut child = raygait_in(&cwd)
         .args(&args)
-        .current_dir(root())
         .stdout(Stdio::from(std::fs::File::create(&so).expect("stdout")))
         .stderr(Stdio::from(std::fs::File::create(&se).expect("stderr")))
         .spawn()
@@ -331,6 +314,7 @@ fn check(case: &Case, dir: &Path, n: usize) -> Option<String> {
     let Some(status) = status else {
         return Some(format!("{line}: still running after {TIMEOUT:?}"));
     };
+    let _ = std::fs::remove_dir_all(&cwd);
     let stdout = std::fs::read_to_string(&so).unwrap_or_default();
     let stderr = std::fs::read_to_string(&se).unwrap_or_default();
     let _ = std::fs::remove_dir_all(&out);
@@ -427,7 +411,7 @@ fn working_base_lines_run(dir: &Path) {
         let mut args = args_of(&case, &out);
         args.pop();
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let (code, _, err) = output(&args);
+        let (code, _, err) = raygait(&args, None);
         assert_eq!(code, 0, "the base line of `{name}` works: {err}");
         let _ = std::fs::remove_dir_all(&out);
     }

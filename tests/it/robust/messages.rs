@@ -3,7 +3,7 @@
 //! clipped and escaped, thin regions and file-shaped folders named for what
 //! they are.
 
-use crate::common::{raygait, shipped, temp_dir};
+use crate::common::{fresh_sandbox, raygait, raygait_in, shipped, temp_dir};
 use raygait::error::{InputError, PolygonFault};
 use raygait::io::skeleton::read_skeleton;
 use raygait::io::track::read_track;
@@ -169,7 +169,7 @@ fn an_output_folder_that_is_a_file_is_named_once_without_os_error_17() {
 
 #[test]
 fn a_closed_stdout_ends_the_command_quietly_without_a_panic() {
-    use std::process::{Command, Stdio};
+    use std::process::Stdio;
     for args in [
         &[
             "hydro",
@@ -202,9 +202,9 @@ fn a_closed_stdout_ends_the_command_quietly_without_a_panic() {
             "0.5",
         ][..],
     ] {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_raygait"))
+        let cwd = fresh_sandbox();
+        let mut child = raygait_in(&cwd)
             .args(args)
-            .current_dir(shipped("."))
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
@@ -212,6 +212,7 @@ fn a_closed_stdout_ends_the_command_quietly_without_a_panic() {
         // The reader goes away before the command has printed anything.
         drop(child.stdout.take());
         let out = child.wait_with_output().expect("wait");
+        let _ = std::fs::remove_dir_all(&cwd);
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!err.contains("panicked"), "{}: {err}", args[0]);
         assert!(
