@@ -142,3 +142,38 @@ pub fn first_wave_cownose(name: &str) -> PathBuf {
     .expect("regions");
     dir
 }
+
+/// Makes the process `cmd` starts end at a known point of its output: the
+/// kernel cuts the first write that would take any file it writes past
+/// `bytes` at `bytes`, and the next one ends the process by SIGXFSZ, with
+/// no chance to clean up, as a kill. A timed kill lands anywhere; this one
+/// lands at the same byte on every run. Core dumps are off, so the signal
+/// leaves no core file behind.
+pub fn killed_at_byte(cmd: &mut Command, bytes: libc::rlim_t) -> &mut Command {
+    use std::os::unix::process::CommandExt;
+    let limit = |n| libc::rlimit {
+        rlim_cur: n,
+        rlim_max: n,
+    };
+    let (core, size) = (limit(0), limit(bytes));
+    // SAFETY: between fork and exec the closure only calls setrlimit and
+    // signal, which are async-signal-safe, and allocates nothing.
+    unsafe {
+        cmd.pre_exec(move || {
+            let ok = libc::setrlimit(libc::RLIMIT_CORE, &core) == 0
+                && libc::setrlimit(libc::RLIMIT_FSIZE, &size) == 0
+                && libc::signal(libc::SIGXFSZ, libc::SIG_DFL) != libc::SIG_ERR;
+            if ok {
+                Ok(())
+            } else {
+                Err(std::io::Error::last_os_error())
+            }
+        })
+    }
+}
+
+/// Whether `status` is that of a run [`killed_at_byte`].
+pub fn killed_by_the_size_limit(status: std::process::ExitStatus) -> bool {
+    use std::os::unix::process::ExitStatusExt;
+    status.signal() == Some(libc::SIGXFSZ)
+}

@@ -1,12 +1,12 @@
 //! Envelopes: cells against direct maxamp calls, monotonicity in the level,
 //! interrupted and resumed runs, shards, queries, and refused inputs.
 
-use crate::common::{raygait, shipped, temp_dir};
+use crate::common::{
+    killed_at_byte, killed_by_the_size_limit, raygait, raygait_in, shipped, temp_dir,
+};
 use raygait::analysis::envelope::{self, Demand, Envelope, EnvelopeSetup, Study};
 use raygait::plot::envelope::contour;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::{Duration, Instant};
 
 fn files() -> (String, String) {
     (
@@ -173,7 +173,7 @@ fn envelope_killed_and_resumed_is_identical_to_a_whole_run() {
     let root = temp_dir("env-resume");
     let (whole, cut) = (root.join("whole"), root.join("cut"));
     let (ws, cs) = (whole.display().to_string(), cut.display().to_string());
-    // Slow cells (many samples, one thread) so the kill lands mid-run.
+    // Many cells, so the checkpoint outgrows the kill point many times over.
     let grid = [
         "--x",
         "nc:0:2:21",
@@ -184,26 +184,20 @@ fn envelope_killed_and_resumed_is_identical_to_a_whole_run() {
         "--threads",
         "1",
     ];
-    let mut child = Command::new(env!("CARGO_BIN_EXE_raygait"))
-        .args(sweep_args(&sk, &rg, &cs, &grid))
+    // Killed when the checkpoint reaches 8 KiB: some 25 records of about
+    // 300 bytes in, far short of the 231.
+    let mut cmd = raygait_in(&root);
+    cmd.args(sweep_args(&sk, &rg, &cs, &grid))
         .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .expect("spawn");
+        .stderr(std::process::Stdio::null());
+    let status = killed_at_byte(&mut cmd, 8192).status().expect("run");
+    assert!(
+        killed_by_the_size_limit(status),
+        "the run ended before it could be killed: {status:?}"
+    );
     let ckpt = cut.join("envelope.ckpt");
-    let start = Instant::now();
-    while checkpoint_records(&ckpt) < 5 {
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the run ended before it could be killed"
-        );
-        assert!(start.elapsed() < Duration::from_secs(120), "no progress");
-        std::thread::sleep(Duration::from_millis(2));
-    }
-    child.kill().expect("kill");
-    child.wait().unwrap();
     let done = checkpoint_records(&ckpt);
-    assert!(done < 231, "killed after {done} cells");
+    assert!((5..231).contains(&done), "killed after {done} cells");
     assert!(
         !cut.join("envelope.json").exists(),
         "no output from a killed run"

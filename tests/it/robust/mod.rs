@@ -12,11 +12,11 @@ mod messages;
 mod outputs;
 mod verdicts;
 
-use crate::common::{shipped, temp_dir};
+use crate::common::{killed_at_byte, killed_by_the_size_limit, raygait_in, shipped, temp_dir};
 use raygait::error::InputError;
-use raygait::solvers::rng::SplitMix64;
 use raygait::studies::problem::load_problem;
-use std::time::Duration;
+use std::path::Path;
+use std::process::Stdio;
 
 fn problem_error(name: &str) -> (InputError, String) {
     let e = load_problem(&shipped(&format!("tests/data/bad/{name}")))
@@ -95,7 +95,7 @@ fn killing_a_run_mid_write_leaves_the_previous_result_intact() {
     let dir = temp_dir("kill");
     let out = dir.join("positions.csv");
     let sk = shipped("data/skeletons/cownose.csv");
-    let args = |steps: &str| {
+    let args = |steps: &str, to: &Path| {
         vec![
             "simulate".to_string(),
             "--skeleton".into(),
@@ -111,31 +111,38 @@ fn killing_a_run_mid_write_leaves_the_previous_result_intact() {
             "--steps".into(),
             steps.into(),
             "--positions-csv".into(),
-            out.display().to_string(),
+            to.display().to_string(),
         ]
     };
-    let bin = env!("CARGO_BIN_EXE_raygait");
-    let status = std::process::Command::new(bin)
-        .args(args("7"))
-        .status()
-        .expect("run");
-    assert!(status.success());
+    let run = |steps: &str, to: &Path, kill_at: Option<libc::rlim_t>| {
+        let mut cmd = raygait_in(&dir);
+        cmd.args(args(steps, to)).stdout(Stdio::null());
+        if let Some(bytes) = kill_at {
+            killed_at_byte(&mut cmd, bytes);
+        }
+        cmd.status().expect("run")
+    };
+    assert!(run("7", &out, None).success());
     let mut first = std::fs::read_to_string(&out).expect("first result");
     let per_step = whole_rows(&first).expect("whole") / 7;
-    let mut rng = SplitMix64(7);
+    // The new result, made elsewhere, to place the kills inside its write.
+    let elsewhere = dir.join("whole.csv");
+    assert!(run("400", &elsewhere, None).success());
+    let new = std::fs::read_to_string(&elsewhere).expect("new result");
+    let size = new.len() as libc::rlim_t;
     let mut killed = 0;
-    for _ in 0..12 {
-        let mut child = std::process::Command::new(bin)
-            .args(args("400"))
-            .stdout(std::process::Stdio::null())
-            .spawn()
-            .expect("spawn");
-        std::thread::sleep(Duration::from_millis((rng.uniform() * 400.0) as u64));
-        if child.try_wait().expect("wait").is_none() {
+    // Killed before its first byte, after one, mid-way, one byte short of
+    // the end; then a run left to finish.
+    for kill_at in [Some(0), Some(1), Some(size / 2), Some(size - 1), None] {
+        let status = run("400", &out, kill_at);
+        let finished = status.success();
+        if kill_at.is_some() {
+            assert!(
+                killed_by_the_size_limit(status),
+                "killed mid-write: {status:?}"
+            );
             killed += 1;
         }
-        let _ = child.kill();
-        let finished = child.wait().expect("wait").success();
         let text = std::fs::read_to_string(&out).expect("a result is always there");
         let rows = whole_rows(&text).expect("never a torn file");
         let whole_new = rows == 400 * per_step;
@@ -143,9 +150,15 @@ fn killing_a_run_mid_write_leaves_the_previous_result_intact() {
             whole_new || (!finished && text == first),
             "either the previous result untouched or a whole new one ({rows} rows)"
         );
+        assert_eq!(
+            whole_new, finished,
+            "only a finished run replaces the result"
+        );
         if whole_new {
+            assert_eq!(text, new, "the whole new result");
             first = text;
         }
     }
     assert!(killed > 0, "at least one run was killed mid-way");
+    assert_eq!(first, new, "the run left to finish replaced the result");
 }
