@@ -14,11 +14,12 @@
 //! `cargo test --release --test it robust::cli_props -- --ignored`.
 
 use crate::common::{fresh_sandbox, raygait, raygait_in, root, temp_dir};
+use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::Stdio;
+use std::process::{Command, Output, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const HOSTILE: [&str; 11] = [
     "NaN",
@@ -34,8 +35,11 @@ const HOSTILE: [&str; 11] = [
     "1e12",
 ];
 
-/// A run longer than this is a hang.
-const TIMEOUT: Duration = Duration::from_secs(60);
+/// A run still going after this long is taken for a hang, the fault this
+/// test finds (`skeleton synth --irjp-gamma -1` never ended): a safety net
+/// that turns a hang into a failure instead of a stuck suite, not a bound
+/// on speed (the base lines end within seconds).
+const HANG: Duration = Duration::from_secs(300);
 
 const GAIT: [&str; 8] = [
     "--theta-max",
@@ -180,6 +184,42 @@ fn probe_dir() -> &'static Path {
     DIR.get_or_init(|| temp_dir("cli-props-probe"))
 }
 
+/// Runs `cmd` to its end with its output captured, or kills it after
+/// [`HANG`] and returns None.
+fn run_or_hang(cmd: &mut Command) -> Option<Output> {
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    let mut out = child.stdout.take().expect("piped stdout");
+    let mut err = child.stderr.take().expect("piped stderr");
+    let (tx, rx) = std::sync::mpsc::channel();
+    // Both pipes end when the child does, or is killed: the ends are the
+    // signal, not a poll.
+    std::thread::spawn(move || {
+        let e = std::thread::spawn(move || {
+            let mut b = Vec::new();
+            let _ = err.read_to_end(&mut b);
+            b
+        });
+        let mut o = Vec::new();
+        let _ = out.read_to_end(&mut o);
+        let _ = tx.send((o, e.join().unwrap_or_default()));
+    });
+    let ended = rx.recv_timeout(HANG);
+    if ended.is_err() {
+        let _ = child.kill();
+    }
+    let status = child.wait().expect("wait");
+    let (stdout, stderr) = ended.ok()?;
+    Some(Output {
+        status,
+        stdout,
+        stderr,
+    })
+}
+
 /// The subcommands of `path` (a command line prefix) from its `--help`.
 fn subcommands(path: &[String]) -> Vec<String> {
     let mut args: Vec<&str> = path.iter().map(String::as_str).collect();
@@ -290,35 +330,19 @@ fn check(case: &Case, dir: &Path, n: usize) -> Option<String> {
     let out = dir.join(format!("run{n}"));
     std::fs::create_dir_all(&out).expect("out dir");
     let args = args_of(case, &out);
-    let (so, se) = (out.join("stdout"), out.join("stderr"));
     let cwd = fresh_sandbox();
-    let mut child = raygait_in(&cwd)
-        .args(&args)
-        .stdout(Stdio::from(std::fs::File::create(&so).expect("stdout")))
-        .stderr(Stdio::from(std::fs::File::create(&se).expect("stderr")))
-        .spawn()
-        .expect("spawn");
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().expect("wait") {
-            break Some(s);
-        }
-        if start.elapsed() > TIMEOUT {
-            let _ = child.kill();
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    };
-    let line = args.join(" ");
-    let Some(status) = status else {
-        return Some(format!("{line}: still running after {TIMEOUT:?}"));
-    };
+    let run = run_or_hang(raygait_in(&cwd).args(&args));
     let _ = std::fs::remove_dir_all(&cwd);
-    let stdout = std::fs::read_to_string(&so).unwrap_or_default();
-    let stderr = std::fs::read_to_string(&se).unwrap_or_default();
+    let line = args.join(" ");
+    let Some(run) = run else {
+        return Some(format!(
+            "{line}: still running after {HANG:?}, taken for a hang"
+        ));
+    };
+    let stdout = String::from_utf8_lossy(&run.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&run.stderr).into_owned();
     let _ = std::fs::remove_dir_all(&out);
-    let code = status.code().unwrap_or(-1);
+    let code = run.status.code().unwrap_or(-1);
     let say = |what: &str| Some(format!("{line}: {what} (exit {code})\n{stderr}"));
     if !(0..=3).contains(&code) {
         return say("exit code not 0-3 (panic, abort or signal)");
