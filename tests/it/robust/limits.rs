@@ -295,11 +295,12 @@ fn strips_past_their_limit_and_a_joint_line_spacing_that_reaches_zero_are_refuse
             None,
         )
     };
-    let start = std::time::Instant::now();
     let (code, _, err) = synth("-1", "0");
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("gamma must lie in (-1, inf)"), "{err}");
-    assert!(start.elapsed().as_secs() < 10);
+    // Refused from the settings, before any joint line is laid: nothing
+    // was written (a run that never ends would keep this test from ending).
+    assert!(!Path::new(&out).exists(), "refused before the synthesis");
     let (code, _, err) = synth("-0.99", "0");
     assert_eq!(code, 0, "just inside the range: {err}");
     let (code, _, err) = synth("2.5", "0.5");
