@@ -73,7 +73,7 @@ pub fn sandbox(name: &str) -> PathBuf {
 /// A fresh [`sandbox`] of its own for each call, so runs share nothing.
 pub fn fresh_sandbox() -> PathBuf {
     static NEXT: AtomicUsize = AtomicUsize::new(0);
-    sandbox(&format!("run-{}", NEXT.fetch_add(1, Ordering::Relaxed)))
+    sandbox(&format!("sandbox-{}", NEXT.fetch_add(1, Ordering::Relaxed)))
 }
 
 /// The raygait binary, to be run in `cwd`.
