@@ -5,6 +5,8 @@ use nalgebra::Point3;
 use raygait::io::skeleton::read_skeleton;
 use raygait::model::skeleton::{Skeleton, SkeletonOptions};
 use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The repository root.
 pub fn root() -> PathBuf {
@@ -41,12 +43,57 @@ pub fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
-/// Runs the raygait binary; returns (exit code, stdout, stderr).
+/// Shipped folders a command may name relative to the repository root,
+/// linked into every [`sandbox`]: read through the link, never written.
+const LINKED: [&str; 2] = ["data", "tests/data"];
+
+/// Shipped folders copied into every [`sandbox`], not linked: a problem
+/// file resolves its outputs against its own folder (`output_dir =
+/// "../out/x"`), which through a link would land in the checkout.
+const COPIED: [&str; 1] = ["problems"];
+
+/// A fresh temporary folder that stands in for the repository root: the
+/// shipped inputs at their usual relative paths ([`LINKED`], [`COPIED`]),
+/// and nothing else, so what a command run in it writes stays in it.
+pub fn sandbox(name: &str) -> PathBuf {
+    let dir = temp_dir(name);
+    for rel in LINKED {
+        let link = dir.join(rel);
+        if let Some(parent) = link.parent() {
+            std::fs::create_dir_all(parent).expect("sandbox dir");
+        }
+        std::os::unix::fs::symlink(shipped(rel), &link).expect("sandbox link");
+    }
+    for rel in COPIED {
+        copy_tree(&shipped(rel), &dir.join(rel));
+    }
+    dir
+}
+
+/// A fresh [`sandbox`] of its own for each call, so runs share nothing.
+pub fn fresh_sandbox() -> PathBuf {
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    sandbox(&format!("sandbox-{}", NEXT.fetch_add(1, Ordering::Relaxed)))
+}
+
+/// The raygait binary, to be run in `cwd`.
+pub fn raygait_in(cwd: &Path) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_raygait"));
+    cmd.current_dir(cwd);
+    cmd
+}
+
+/// Runs the raygait binary in `cwd`, or when that is None in a
+/// [`fresh_sandbox`] (removed afterwards: none of its files is returned);
+/// returns (exit code, stdout, stderr). No run writes into the checkout.
 pub fn raygait(args: &[&str], cwd: Option<&Path>) -> (i32, String, String) {
-    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_raygait"));
-    cmd.args(args);
-    cmd.current_dir(cwd.map_or_else(root, Path::to_path_buf));
-    let out = cmd.output().expect("run raygait");
+    let scratch = cwd.is_none().then(fresh_sandbox);
+    let dir = cwd.or(scratch.as_deref()).expect("a folder to run in");
+    let out = raygait_in(dir).args(args).output().expect("run raygait");
+    if let Some(s) = scratch {
+        // Removes the links, not what they point to.
+        let _ = std::fs::remove_dir_all(s);
+    }
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -94,4 +141,39 @@ pub fn first_wave_cownose(name: &str) -> PathBuf {
     )
     .expect("regions");
     dir
+}
+
+/// Makes the process `cmd` starts end at a known point of its output: the
+/// kernel cuts the first write that would take any file it writes past
+/// `bytes` at `bytes`, and the next one ends the process by SIGXFSZ, with
+/// no chance to clean up, as a kill. A timed kill lands anywhere; this one
+/// lands at the same byte on every run. Core dumps are off, so the signal
+/// leaves no core file behind.
+pub fn killed_at_byte(cmd: &mut Command, bytes: libc::rlim_t) -> &mut Command {
+    use std::os::unix::process::CommandExt;
+    let limit = |n| libc::rlimit {
+        rlim_cur: n,
+        rlim_max: n,
+    };
+    let (core, size) = (limit(0), limit(bytes));
+    // SAFETY: between fork and exec the closure only calls setrlimit and
+    // signal, which are async-signal-safe, and allocates nothing.
+    unsafe {
+        cmd.pre_exec(move || {
+            let ok = libc::setrlimit(libc::RLIMIT_CORE, &core) == 0
+                && libc::setrlimit(libc::RLIMIT_FSIZE, &size) == 0
+                && libc::signal(libc::SIGXFSZ, libc::SIG_DFL) != libc::SIG_ERR;
+            if ok {
+                Ok(())
+            } else {
+                Err(std::io::Error::last_os_error())
+            }
+        })
+    }
+}
+
+/// Whether `status` is that of a run [`killed_at_byte`].
+pub fn killed_by_the_size_limit(status: std::process::ExitStatus) -> bool {
+    use std::os::unix::process::ExitStatusExt;
+    status.signal() == Some(libc::SIGXFSZ)
 }
