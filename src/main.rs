@@ -35,7 +35,8 @@ enum Command {
     Run {
         /// The problem file.
         problem: PathBuf,
-        /// Print the report as JSON: for the request kinds (simulate, hydro)
+        /// Print the report as JSON: for the request kinds (simulate, hydro, fit,
+        /// maxamp)
         /// the command's `--json` object; for `kind = "findings"`
         /// `{"findings": [...]}`.
         #[arg(long)]

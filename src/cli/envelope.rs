@@ -243,7 +243,7 @@ fn gait_fix(g: &GaitDeg, x: &str, y: &str) -> anyhow::Result<(String, Option<f64
     let ratio = if axes.contains(&Some(Param::Delta)) {
         None
     } else {
-        Some(super::gait::delta_ratio(g)?)
+        Some(raygait::request::maxamp::delta_ratio(g)?)
     };
     Ok((fix.join(","), ratio))
 }

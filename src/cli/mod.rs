@@ -71,9 +71,19 @@ pub fn answer_strict<R: raygait::request::Request>(
     json: bool,
     strict: bool,
 ) -> anyhow::Result<ExitCode> {
-    use raygait::request::Answer;
     let place = raygait::request::Place::cwd();
     let outcome = raygait::request::answer(request, &place, &raygait::solvers::progress::quiet)?;
+    show(outcome, json, strict)
+}
+
+/// Prints a request's outcome: its notes on stderr, then its answer as
+/// JSON or as the human summary; exit code 3 with `strict` unless it
+/// succeeded.
+pub fn show<A: raygait::request::Answer>(
+    outcome: raygait::request::Outcome<A>,
+    json: bool,
+    strict: bool,
+) -> anyhow::Result<ExitCode> {
     print_lines(outcome.notes);
     if json {
         println!("{}", raygait::request::to_json(&outcome.answer)?);

@@ -1,15 +1,20 @@
 //! The command-line forms of a gait space: `--fix nc=0.2,ns=0.1` and
 //! `--bounds theta_max=0:5,nc=0:1.5` (comma lists, degrees for angles), as
-//! the `maxamp` and `envelope` commands take them. Names are `theta_max`,
-//! `nc`, `ns`, `delta`, `phase`, with the JSON spellings `theta_max_deg` and
-//! `delta_deg` as equal aliases; they are stored under the first spelling.
+//! the commands that are not requests yet (`envelope`, `hydro pareto`)
+//! take them, read into the requests' own entries and space
+//! (`raygait::request::space_spec`).
 
-use raygait::analysis::space::{Param, SpaceSpec};
+use raygait::analysis::space::SpaceSpec;
 use raygait::error::Error;
+use raygait::request::{Assign, Bound};
 
-/// The one name of input `k` (`theta_max_deg` is `theta_max`).
-fn canonical(k: &str) -> String {
-    Param::from_name(k).map_or_else(|| k.trim().to_string(), |p| p.name().to_string())
+/// The entries of a comma list, each parsed by `T`'s `FromStr`.
+fn entries<T: std::str::FromStr<Err = String>>(flag: &str, list: &str) -> Result<Vec<T>, Error> {
+    list.split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|item| item.parse().map_err(|e| Error::setting(flag, e)))
+        .collect()
 }
 
 /// The [`SpaceSpec`] of `--fix FIX --bounds BOUNDS`, with `free` inputs
@@ -20,44 +25,7 @@ pub fn space_spec(
     free: &[String],
     delta_ratio: Option<f64>,
 ) -> Result<SpaceSpec, Error> {
-    let mut spec = SpaceSpec {
-        free: free.iter().map(|f| canonical(f)).collect(),
-        delta_ratio,
-        ..SpaceSpec::default()
-    };
-    for item in fix.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let (k, v) = item.split_once('=').ok_or_else(|| {
-            Error::setting("--fix", format!("`{item}`: write NAME=VALUE, e.g. nc=0.2"))
-        })?;
-        let v: f64 = v.trim().parse().map_err(|_| {
-            Error::setting("--fix", format!("`{item}`: `{}` is not a number", v.trim()))
-        })?;
-        if spec.fix.insert(canonical(k), v).is_some() {
-            return Err(Error::setting(
-                "--fix",
-                format!("`{}` is given twice", k.trim()),
-            ));
-        }
-    }
-    for item in bounds.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let form = || {
-            Error::setting(
-                "--bounds",
-                format!("`{item}`: write NAME=LOWER:UPPER, e.g. theta_max=0:5"),
-            )
-        };
-        let (k, v) = item.split_once('=').ok_or_else(form)?;
-        let (a, b) = v.split_once(':').ok_or_else(form)?;
-        let (a, b): (f64, f64) = match (a.trim().parse(), b.trim().parse()) {
-            (Ok(a), Ok(b)) => (a, b),
-            _ => return Err(form()),
-        };
-        if spec.bounds.insert(canonical(k), [a, b]).is_some() {
-            return Err(Error::setting(
-                "--bounds",
-                format!("`{}` is given twice", k.trim()),
-            ));
-        }
-    }
-    Ok(spec)
+    let fix: Vec<Assign> = entries("--fix", fix)?;
+    let bounds: Vec<Bound> = entries("--bounds", bounds)?;
+    raygait::request::space_spec(&fix, &bounds, free, delta_ratio)
 }

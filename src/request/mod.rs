@@ -20,14 +20,18 @@
 //! `studies` and the CLI sit above it.
 
 mod keys;
+mod lists;
 mod pieces;
 mod place;
 
+pub mod fit;
 pub mod hydro;
+pub mod maxamp;
 pub mod simulate;
 
 pub use keys::{allowed_keys, from_json, from_toml, Unknown};
-pub use pieces::{Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report};
+pub use lists::{space_spec, Assign, Bound};
+pub use pieces::{DlcSpec, Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report};
 pub use place::Place;
 
 use crate::error::Result;

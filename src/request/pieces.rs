@@ -351,3 +351,76 @@ pub(crate) fn finite(item: &str, value: f64) -> Result<()> {
         ))
     }
 }
+
+/// How to read a DeepLabCut track: a sidecar TOML, flags, or both (the
+/// flags win).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, clap::Args)]
+#[serde(default)]
+pub struct DlcSpec {
+    /// Sidecar TOML with the DeepLabCut options (keys: fps, px_per_mm,
+    /// vertical, likelihood_cutoff, reference, zero_px, individual,
+    /// [stations] bodypart = station).
+    #[arg(long)]
+    #[serde(alias = "dlc")]
+    pub dlc_config: Option<PathBuf>,
+    /// Body parts to chord stations: bodypart=station,...
+    #[arg(long, value_delimiter = ',')]
+    pub dlc_map: Vec<String>,
+    /// Image scale (pixels per mm).
+    #[arg(long)]
+    pub px_per_mm: Option<f64>,
+    /// Image axis that carries z up, with its sign: -y (default: image y
+    /// points down), y, -x or x.
+    #[arg(long, allow_hyphen_values = true)]
+    pub vertical: Option<crate::model::track::Vertical>,
+    /// Frame rate (frames per second); t = frame / fps.
+    #[arg(long)]
+    pub fps: Option<f64>,
+    /// Samples with a likelihood below this are masked (default 0.6).
+    #[arg(long)]
+    pub likelihood_cutoff: Option<f64>,
+    /// Body part whose vertical coordinate is the rest plane in each frame.
+    #[arg(long)]
+    pub dlc_reference: Option<String>,
+    /// Fixed image coordinate of the rest plane (px).
+    #[arg(long, alias = "dlc-zero-px", allow_hyphen_values = true)]
+    pub zero_px: Option<f64>,
+    /// Individual to read from a multi-animal (4 header rows) file.
+    #[arg(long)]
+    pub dlc_individual: Option<String>,
+}
+
+impl DlcSpec {
+    /// The merged, resolved DeepLabCut options, when any was given.
+    pub fn resolve(&self, at: &Place) -> Result<Option<crate::model::track::DlcOptions>> {
+        use crate::model::track::DlcConfig;
+        if *self == DlcSpec::default() {
+            return Ok(None);
+        }
+        let base = match &self.dlc_config {
+            Some(p) => DlcConfig::read(&at.input("dlc_config", p)?)?,
+            None => DlcConfig::default(),
+        };
+        let mut stations = std::collections::BTreeMap::new();
+        for item in &self.dlc_map {
+            let (part, c) = item.split_once('=').ok_or_else(|| {
+                Error::setting("dlc_map", format!("`{item}`: write bodypart=station"))
+            })?;
+            let c: f64 = c.trim().parse().map_err(|_| {
+                Error::setting("dlc_map", format!("`{item}`: `{c}` is not a number"))
+            })?;
+            stations.insert(part.trim().to_string(), c);
+        }
+        let merged = base.overridden_by(DlcConfig {
+            fps: self.fps,
+            px_per_mm: self.px_per_mm,
+            vertical: self.vertical,
+            likelihood_cutoff: self.likelihood_cutoff,
+            reference: self.dlc_reference.clone(),
+            zero_px: self.zero_px,
+            individual: self.dlc_individual.clone(),
+            stations,
+        });
+        merged.resolve().map(Some)
+    }
+}

@@ -2,6 +2,7 @@
 
 use super::{Fin, LimitsSpec};
 use crate::error::{Error, InputError, Result};
+use crate::io::gait::GaitFile;
 use crate::model::regions::RegionSet;
 use crate::model::skeleton::Skeleton;
 use crate::model::track::Track;
@@ -18,6 +19,7 @@ pub struct Place {
     skeleton: Option<Skeleton>,
     regions: Option<RegionSet>,
     track: Option<Track>,
+    gait: Option<GaitFile>,
 }
 
 impl Place {
@@ -79,6 +81,18 @@ impl Place {
         self.regions(limits)?.ok_or_else(|| {
             Error::setting("regions", "name the region file of failure-strain limits")
         })
+    }
+
+    /// This place with a gait in memory (a fit's, with its covariance),
+    /// used instead of the request's gait file.
+    pub fn with_gait(mut self, gait: GaitFile) -> Place {
+        self.gait = Some(gait);
+        self
+    }
+
+    /// The gait in memory, if any.
+    pub fn gait(&self) -> Option<&GaitFile> {
+        self.gait.as_ref()
     }
 
     /// The track in memory, if any.

@@ -6,25 +6,15 @@
 //! written atomically.
 
 use crate::analysis::envelope::{EnvelopeSetup, Study};
-use crate::analysis::fit::{fit_track, Constraint, FitCurves, FitSettings};
-use crate::analysis::hydro::FlowConditions;
-use crate::analysis::maxamp::{
-    maximize_goal, Goal, MaxAmpSettings, Model, Objective, SpaceSpec, Target,
-};
 use crate::error::{toml_error, Error, InputError, Result};
-use crate::io::track::read_track;
-use crate::io::OutputSet;
-use crate::model::gait::{Gait, GaitDeg};
-use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
-use crate::model::regions::{Limits, RegionSet};
-use crate::model::track::DlcConfig;
+use crate::model::gait::GaitDeg;
 use crate::request::{
-    self, hydro::HydroRequest, simulate::SimulateRequest, Answer, Place, Request,
+    self, fit::FitRequest, hydro::HydroRequest, maxamp::MaxampRequest, simulate::SimulateRequest,
+    Answer, Place, Request,
 };
 use crate::solvers::progress::{quiet, OnProgress};
 use crate::studies::file::ProblemFile;
 use serde::Deserialize;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A problem file.
@@ -41,8 +31,9 @@ pub enum Problem {
     Swap(crate::studies::swap::SwapProblem),
     /// Tensile records to regional failure limits.
     Limits(LimitsProblem),
-    /// The largest feasible amplitude (see [`crate::analysis::maxamp`]).
-    Maxamp(MaxampProblem),
+    /// The largest feasible amplitude (read by [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Maxamp(Box<MaxampRequest>),
     /// An envelope over a grid of two gait inputs (see [`crate::analysis::envelope`]).
     Envelope(EnvelopeSetup),
     /// The paper's planform perturbation (`studies::TransplantProblem`).
@@ -51,111 +42,16 @@ pub enum Problem {
     Sobol(crate::studies::experiments::SobolProblem),
     /// Morris effects over gait and IRJP factors (`studies::MorrisProblem`).
     Morris(crate::studies::experiments::MorrisProblem),
-    /// Gait inputs fitted to a tracked fin edge.
-    Fit(Box<FitProblem>),
+    /// Gait inputs fitted to a tracked fin edge (read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Fit(Box<FitRequest>),
     /// The paper's findings, each under its criterion (`studies::findings`).
     Findings(crate::studies::findings::FindingsProblem),
     /// Generator parameters sampled against the findings (`studies::calibrate`).
     Calibrate(crate::studies::calibrate::CalibrateProblem),
     /// The Monte Carlo coverage of the fit's intervals (`studies::coverage`).
     Coverage(Box<crate::studies::coverage::CoverageProblem>),
-}
-
-/// `kind = "fit"`: gait inputs fitted to a track, within strain limits when
-/// `regions` is given. Writes `fit.json` (the `fit --json` object) and,
-/// unless `plot = false`, `fit.svg` and `fit.png`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FitProblem {
-    /// Free text shown in reports.
-    #[serde(default)]
-    pub title: String,
-    /// Skeleton joint table.
-    pub skeleton: PathBuf,
-    /// Flatness tolerance (mm); default 1% of the chord.
-    #[serde(default)]
-    pub max_rest_z: Option<f64>,
-    /// Track: tidy CSV or DeepLabCut CSV.
-    pub track: PathBuf,
-    /// DeepLabCut sidecar TOML (needed for a DeepLabCut track).
-    #[serde(default)]
-    pub dlc: Option<PathBuf>,
-    /// Region file of failure-strain limits.
-    #[serde(default)]
-    pub regions: Option<PathBuf>,
-    /// Level k of the limits.
-    #[serde(default)]
-    pub level: f64,
-    /// Fit settings (`[fit]`, `[fit.fix]`, `[fit.bounds]`).
-    #[serde(default)]
-    pub fit: FitSettings,
-    /// Output folder.
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
-    /// Write the model-against-data figure.
-    #[serde(default = "default_plot")]
-    pub plot: bool,
-}
-
-fn default_plot() -> bool {
-    true
-}
-
-/// `kind = "maxamp"`: the largest feasible amplitude of one skeleton.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MaxampProblem {
-    /// Free text shown in reports.
-    #[serde(default)]
-    pub title: String,
-    /// Skeleton joint table.
-    pub skeleton: PathBuf,
-    /// Flatness tolerance (mm); default 1% of the chord.
-    #[serde(default)]
-    pub max_rest_z: Option<f64>,
-    /// Region file.
-    pub regions: PathBuf,
-    /// Level k.
-    #[serde(default)]
-    pub level: f64,
-    /// `tip` or `station:C`.
-    #[serde(default = "default_target")]
-    pub target: Target,
-    /// Fixed inputs (degrees for angles), e.g. `nc = 0.2`.
-    #[serde(default)]
-    pub fix: BTreeMap<String, f64>,
-    /// Bounds, e.g. `theta_max = [0, 5]`.
-    #[serde(default)]
-    pub bounds: BTreeMap<String, [f64; 2]>,
-    /// Inputs to free beyond theta_max, nc, ns (e.g. `["delta"]`).
-    #[serde(default)]
-    pub free: Vec<String>,
-    /// delta = ratio * theta_max.
-    #[serde(default)]
-    pub delta_ratio: Option<f64>,
-    /// What to maximize (default the amplitude; see
-    /// [`crate::analysis::maxamp::Objective`]).
-    #[serde(default)]
-    pub objective: Objective,
-    /// The flow of a hydro objective (`[flow]`: `speed` m/s, `frequency`
-    /// Hz, `density` kg/m^3).
-    #[serde(default)]
-    pub flow: Option<FlowConditions>,
-    /// A gait to compare with the optimum (`[reference]`, degrees): its
-    /// objective value and its ratio to the optimum's are reported and
-    /// written to `reference.json`.
-    #[serde(default)]
-    pub reference: Option<GaitDeg>,
-    /// Samples per cycle.
-    #[serde(default = "default_steps")]
-    pub steps: usize,
-    /// Output folder.
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
-}
-
-fn default_target() -> Target {
-    Target::Tip
 }
 
 /// `kind = "limits"`: tensile records to regional failure limits (see
@@ -184,10 +80,6 @@ fn default_true() -> bool {
     true
 }
 
-fn default_steps() -> usize {
-    100
-}
-
 /// A problem file read from disk, with its folder for relative paths.
 #[derive(Debug, Clone)]
 pub struct LoadedProblem {
@@ -209,6 +101,8 @@ pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
     let problem = match kind.as_deref() {
         Some(SimulateRequest::KIND) => Problem::Simulate(request::from_toml(text, file)?),
         Some(HydroRequest::KIND) => Problem::Hydro(request::from_toml(text, file)?),
+        Some(FitRequest::KIND) => Problem::Fit(Box::new(request::from_toml(text, file)?)),
+        Some(MaxampRequest::KIND) => Problem::Maxamp(Box::new(request::from_toml(text, file)?)),
         _ => toml::from_str(text).map_err(|e| toml_error(text, file, &e))?,
     };
     Ok(LoadedProblem {
@@ -241,12 +135,12 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Hydro(r) => run_request(lp, r),
         Problem::Swap(p) => crate::studies::swap::run_swap(&lp.file, p),
         Problem::Limits(p) => run_limits(lp, p),
-        Problem::Maxamp(p) => run_maxamp(lp, p),
+        Problem::Maxamp(r) => run_request(lp, r.as_ref()),
         Problem::Envelope(p) => run_envelope(lp, p, progress),
         Problem::Transplant(p) => run_transplant(lp, p),
         Problem::Sobol(p) => run_sobol(lp, p, progress),
         Problem::Morris(p) => run_morris(lp, p, progress),
-        Problem::Fit(p) => run_fit(lp, p),
+        Problem::Fit(r) => run_request(lp, r.as_ref()),
         Problem::Findings(p) => crate::studies::findings::run_findings(&lp.file, p).map(|(_, l)| l),
         Problem::Calibrate(p) => crate::studies::calibrate::run_calibrate(&lp.file, p, progress),
         Problem::Coverage(p) => crate::studies::coverage::run_coverage(&lp.file, p, progress),
@@ -262,6 +156,8 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
     match &lp.problem {
         Problem::Simulate(r) => request_json(lp, r),
         Problem::Hydro(r) => request_json(lp, r),
+        Problem::Fit(r) => request_json(lp, r.as_ref()),
+        Problem::Maxamp(r) => request_json(lp, r.as_ref()),
         Problem::Findings(p) => {
             let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
             Ok((crate::studies::experiments::json(&report)?, Vec::new()))
@@ -271,75 +167,10 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
             None,
             InputError::other(
                 None,
-                "`run --json` prints the report of the request kinds (simulate, hydro) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
+                "`run --json` prints the report of the request kinds (simulate, hydro, fit, maxamp) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
             ),
         )),
     }
-}
-
-fn run_fit(lp: &LoadedProblem, p: &FitProblem) -> Result<Vec<String>> {
-    let (skel, mut lines) = lp.file.skeleton("skeleton", &p.skeleton, p.max_rest_z)?;
-    let track_path = lp.file.existing("track", &p.track)?;
-    let dlc = match &p.dlc {
-        Some(d) => Some(DlcConfig::read(&lp.file.existing("dlc", d)?)?.resolve()?),
-        None => None,
-    };
-    let track = read_track(&track_path, dlc.as_ref())?;
-    lines.extend(track.warnings.iter().map(|w| format!("warning: {w}")));
-    let limits = match &p.regions {
-        Some(r) => {
-            let set = RegionSet::read(&lp.file.existing("regions", r)?)?;
-            Some(Limits::new(&skel, &set, p.level)?)
-        }
-        None => None,
-    };
-    let constraint = limits.as_ref().map(|limits| Constraint { limits });
-    let dir = lp.file.output_dir(&p.output_dir);
-    let out = OutputSet::open(&dir)?;
-    lines.extend(out.warning_lines());
-    let outcome = fit_track(&skel, &track, constraint, &p.fit)?;
-    let json = serde_json::to_string_pretty(&outcome.report)
-        .map_err(|e| Error::setting("report", e.to_string()))?;
-    out.write("fit.json", json.as_bytes())?;
-    if p.plot {
-        let curves = FitCurves::new(&skel, &track, &outcome, 200)?;
-        let r = &outcome.report.fit;
-        let title = format!(
-            "{}: theta_max {:.3} deg, Nc {:.3}, Ns {:.3}, delta {:.3} deg, nrmse {:.2}%",
-            if p.title.is_empty() {
-                track_path.display().to_string()
-            } else {
-                p.title.clone()
-            },
-            r.theta_max_deg,
-            r.nc,
-            r.ns,
-            r.delta_deg,
-            100.0 * r.nrmse
-        );
-        crate::plot::save(
-            &crate::plot::fit::FitFigure {
-                curves: &curves,
-                title,
-            },
-            &out.path("fit"),
-            (1350, 820),
-        )?;
-    }
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
-    lines.push(outcome.human());
-    lines.extend(
-        outcome
-            .report
-            .warnings
-            .iter()
-            .map(|w| format!("warning: {w}")),
-    );
-    out.commit()?;
-    lines.push(format!("wrote {}", dir.display()));
-    Ok(lines)
 }
 
 fn run_transplant(
@@ -530,104 +361,6 @@ fn run_limits(lp: &LoadedProblem, p: &LimitsProblem) -> Result<Vec<String>> {
         outcome.written.len()
     ));
     Ok(lines)
-}
-
-fn run_maxamp(lp: &LoadedProblem, p: &MaxampProblem) -> Result<Vec<String>> {
-    let (skel, mut lines) = lp.file.skeleton("skeleton", &p.skeleton, p.max_rest_z)?;
-    let set = RegionSet::read(&lp.file.existing("regions", &p.regions)?)?;
-    let limits = Limits::new(&skel, &set, p.level)?;
-    let model = Model::new(&skel, &limits, p.target)?;
-    let space = SpaceSpec {
-        fix: p.fix.clone(),
-        bounds: p.bounds.clone(),
-        free: p.free.clone(),
-        delta_ratio: p.delta_ratio,
-    }
-    .space()?;
-    let settings = MaxAmpSettings {
-        steps: p.steps,
-        ..MaxAmpSettings::default()
-    };
-    let dir = lp.file.output_dir(&p.output_dir);
-    let out = OutputSet::open(&dir)?;
-    lines.extend(out.warning_lines());
-    let mut goal = Goal::new(&model, p.objective, p.flow, p.steps)?;
-    let result = maximize_goal(&mut goal, &space, &settings)?;
-    let report = result.report(&model, &space, &settings);
-    let json = serde_json::to_string_pretty(&report)
-        .map_err(|e| Error::setting("maxamp", e.to_string()))?;
-    out.write("maxamp.json", json.as_bytes())?;
-    let reference = match &p.reference {
-        Some(r) => {
-            let cmp = compare_reference(&mut goal, *r, result.objective.1, p.steps)?;
-            let json = serde_json::to_string_pretty(&cmp)
-                .map_err(|e| Error::setting("reference", e.to_string()))?;
-            out.write("reference.json", json.as_bytes())?;
-            Some(cmp)
-        }
-        None => None,
-    };
-    out.commit()?;
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
-    lines.push(report.human(&model));
-    if let Some(cmp) = reference {
-        let text = |v: Option<f64>, digits: usize| {
-            v.map_or("undefined".into(), |v| format!("{v:.digits$}"))
-        };
-        lines.push(format!(
-            "reference gait: {} {} ({} of the optimum), {}",
-            p.objective,
-            text(cmp.objective_value, 4),
-            text(cmp.ratio_to_optimum, 3),
-            if cmp.feasible {
-                "feasible"
-            } else {
-                "over a limit"
-            }
-        ));
-    }
-    lines.push(format!("wrote {}", dir.display()));
-    Ok(lines)
-}
-
-/// `reference.json` of a maxamp problem: a given gait against the optimum.
-#[derive(Debug, Clone, serde::Serialize)]
-struct ReferenceComparison {
-    gait: GaitDeg,
-    objective: Objective,
-    objective_value: Option<f64>,
-    optimum: Option<f64>,
-    ratio_to_optimum: Option<f64>,
-    feasible: bool,
-    peak_strain_ratio: f64,
-}
-
-fn compare_reference(
-    goal: &mut Goal,
-    gait: GaitDeg,
-    optimum: Option<f64>,
-    steps: usize,
-) -> Result<ReferenceComparison> {
-    let model = goal.model();
-    let mut ws = Workspace::uniform(model.skeleton(), steps, EvalOptions::default())?;
-    let g = Gait::from(gait);
-    evaluate(model.skeleton(), &mut ws, &g)?;
-    let worst = model.worst_link(&ws).1;
-    let value = goal.value(&ws, &g)?;
-    let ratio = value
-        .zip(optimum)
-        .and_then(|(v, o)| (o != 0.0).then_some(v / o));
-    Ok(ReferenceComparison {
-        gait,
-        objective: goal.objective(),
-        objective_value: value,
-        optimum,
-        ratio_to_optimum: ratio,
-        feasible: worst <= 1.0,
-        peak_strain_ratio: worst,
-    })
 }
 
 fn run_envelope(

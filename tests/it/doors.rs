@@ -6,7 +6,9 @@
 
 use crate::common::{raygait, shipped, temp_dir};
 use clap::Parser;
+use raygait::request::fit::FitRequest;
 use raygait::request::hydro::HydroRequest;
+use raygait::request::maxamp::MaxampRequest;
 use raygait::request::simulate::SimulateRequest;
 use raygait::request::{self, allowed_keys, from_toml, Place, Request};
 use std::path::{Path, PathBuf};
@@ -59,7 +61,15 @@ fn three_doors<R: Request>(dir: &Path, cli: &[&str], body: &str) -> serde_json::
     let (code, out, err) = raygait(cli, Some(dir));
     assert_eq!(code, 0, "{err}");
     let problem = dir.join(format!("{}.toml", R::KIND));
-    std::fs::write(&problem, format!("kind = \"{}\"\n{body}", R::KIND)).expect("write");
+    // The report folder inside the test's own folder: the library's door
+    // runs in this process, whose working folder is the checkout.
+    let report = if allowed_keys::<R>().iter().any(|k| k == "out") {
+        "out = 'report'\n"
+    } else {
+        ""
+    };
+    let text = format!("kind = \"{}\"\n{report}{body}", R::KIND);
+    std::fs::write(&problem, text).expect("write");
     let (code, run, err) = raygait(&["run", problem.to_str().unwrap(), "--json"], Some(dir));
     assert_eq!(code, 0, "{err}");
     let (cli, run) = (json(&out), json(&run));
@@ -148,6 +158,166 @@ fn hydro_answers_alike_through_every_door() {
     );
 }
 
+/// A noisy synthetic track of a known gait on the skeleton `skel`.
+fn track(dir: &Path, skel: &Path) -> PathBuf {
+    let out = dir.join("track.csv");
+    let (code, _, err) = raygait(
+        &[
+            "track",
+            "synth",
+            "--skeleton",
+            skel.to_str().unwrap(),
+            "--theta-max",
+            "1.3",
+            "--nc",
+            "0.35",
+            "--ns",
+            "0.15",
+            "--delta",
+            "0.2",
+            "--frames",
+            "60",
+            "--noise",
+            "0.05",
+            "--out-file",
+            out.to_str().unwrap(),
+        ],
+        Some(dir),
+    );
+    assert_eq!(code, 0, "{err}");
+    out
+}
+
+#[test]
+fn fit_answers_alike_through_every_door() {
+    let (dir, skel) = unshipped("doors-fit");
+    let track = track(&dir, &skel);
+    let regions = shipped("data/regions/cownose.toml");
+    let (s, t, r) = (
+        skel.to_str().unwrap(),
+        track.to_str().unwrap(),
+        regions.to_str().unwrap(),
+    );
+    let cli = [
+        "fit",
+        "--skeleton",
+        s,
+        "--track",
+        t,
+        "--regions",
+        r,
+        "--period",
+        "1",
+        "--fix",
+        "phase=0",
+        "--starts",
+        "2",
+        "--ci",
+        "profile",
+        "--json",
+    ];
+    let body = format!(
+        "skeleton = '{s}'\ntrack = '{t}'\nregions = '{r}'\nperiod = 1\nstarts = 2\nci = 'profile'\n[fix]\nphase = 0\n"
+    );
+    let answer = three_doors::<FitRequest>(&dir, &cli, &body);
+    assert_eq!(answer["period_s"], 1.0, "{answer}");
+    let nc = answer["nc"].as_f64().expect("nc");
+    assert!(
+        (nc - 0.35).abs() < 0.05,
+        "the fit finds the track's Nc: {nc}"
+    );
+}
+
+#[test]
+fn maxamp_answers_alike_through_every_door() {
+    let (dir, skel) = unshipped("doors-maxamp");
+    let regions = shipped("data/regions/cownose.toml");
+    let (s, r) = (skel.to_str().unwrap(), regions.to_str().unwrap());
+    let cli = [
+        "maxamp",
+        "--skeleton",
+        s,
+        "--regions",
+        r,
+        "--level",
+        "0.5",
+        "--fix",
+        "nc=0.3,ns=0.1",
+        "--delta-ratio",
+        "0.2",
+        "--target",
+        "station:0.5",
+        "--steps",
+        "48",
+        "--json",
+    ];
+    let body = format!(
+        "skeleton = '{s}'\nregions = '{r}'\nlevel = 0.5\ndelta_ratio = 0.2\ntarget = 'station:0.5'\nsteps = 48\n[fix]\nnc = 0.3\nns = 0.1\n"
+    );
+    let answer = three_doors::<MaxampRequest>(&dir, &cli, &body);
+    assert_eq!(
+        (answer["nc"].as_f64(), answer["ns"].as_f64()),
+        (Some(0.3), Some(0.1))
+    );
+    let (t, d) = (
+        answer["theta_max_deg"].as_f64().unwrap(),
+        answer["delta_deg"].as_f64().unwrap(),
+    );
+    assert!(
+        (d - 0.2 * t).abs() < 1e-9 * t.max(1.0),
+        "delta = 0.2 theta_max: {answer}"
+    );
+    assert_eq!(answer["status"], "solved", "{answer}");
+}
+
+#[test]
+fn maxamp_headroom_answers_alike_through_every_door() {
+    let (dir, skel) = unshipped("doors-headroom");
+    let regions = shipped("data/regions/cownose.toml");
+    let gait = dir.join("gait.json");
+    std::fs::write(
+        &gait,
+        r#"{"theta_max_deg": 0.8, "nc": 0.25, "ns": 0.1, "delta_deg": 0.2, "phase": 0}"#,
+    )
+    .expect("gait");
+    let (s, r, g) = (
+        skel.to_str().unwrap(),
+        regions.to_str().unwrap(),
+        gait.to_str().unwrap(),
+    );
+    let cli = [
+        "maxamp",
+        "--skeleton",
+        s,
+        "--regions",
+        r,
+        "--gait",
+        g,
+        "--confidence",
+        "0.9",
+        "--json",
+    ];
+    let body = format!("skeleton = '{s}'\nregions = '{r}'\ngait = '{g}'\nconfidence = 0.9\n");
+    let answer = three_doors::<MaxampRequest>(&dir, &cli, &body);
+    assert_eq!(answer["confidence"], 0.9, "{answer}");
+    let p = answer["feasible_probability"]
+        .as_f64()
+        .expect("probability");
+    assert!(
+        p >= 0.9 - 3.0 * answer["feasible_probability_se"].as_f64().unwrap(),
+        "{answer}"
+    );
+    let (given, largest) = (
+        answer["given_amplitude_mm"].as_f64().unwrap(),
+        answer["amplitude_mm"].as_f64().unwrap(),
+    );
+    let headroom = answer["headroom_percent"].as_f64().unwrap();
+    assert!(
+        (headroom - 100.0 * (largest / given - 1.0)).abs() < 1e-9,
+        "{answer}"
+    );
+}
+
 /// The request and a clap parser over it, as `cli/` flattens it.
 #[derive(Parser)]
 struct Flags<R: clap::Args> {
@@ -168,20 +338,43 @@ fn clap_defaults_are_the_request_defaults() {
     expected.fin.skeleton = Some("a.csv".into());
     expected.gait.gait = Some("g.json".parse().expect("path"));
     assert_eq!(hydro.request, expected);
+    let fit = Flags::<FitRequest>::parse_from(["t", "--skeleton", "a.csv", "--track", "t.csv"]);
+    let mut expected = FitRequest::default();
+    expected.fin.skeleton = Some("a.csv".into());
+    expected.track = Some("t.csv".into());
+    assert_eq!(fit.request, expected);
+    let maxamp = Flags::<MaxampRequest>::parse_from(["t", "--skeleton", "a.csv"]);
+    let mut expected = MaxampRequest::default();
+    expected.fin.skeleton = Some("a.csv".into());
+    assert_eq!(maxamp.request, expected);
+}
+
+/// The long flags of request `R` in snake_case, and its problem keys, sorted.
+fn flags_and_keys<R: Request + clap::Args>() -> (Vec<String>, Vec<String>) {
+    let mut flags: Vec<String> = <Flags<R> as clap::CommandFactory>::command()
+        .get_arguments()
+        .filter_map(|a| a.get_long().map(|l| l.replace('-', "_")))
+        .collect();
+    let mut keys = allowed_keys::<R>();
+    flags.sort();
+    keys.sort();
+    (flags, keys)
 }
 
 #[test]
 fn problem_keys_are_the_long_flags_in_snake_case() {
-    let flags: Vec<String> = <Flags<SimulateRequest> as clap::CommandFactory>::command()
-        .get_arguments()
-        .filter_map(|a| a.get_long().map(|l| l.replace('-', "_")))
-        .collect();
-    let keys = allowed_keys::<SimulateRequest>();
-    let mut a = flags.clone();
-    a.sort();
-    let mut b = keys.clone();
-    b.sort();
-    assert_eq!(a, b, "flags {flags:?} against keys {keys:?}");
+    let (flags, keys) = flags_and_keys::<SimulateRequest>();
+    assert_eq!(flags, keys);
+    let (flags, keys) = flags_and_keys::<HydroRequest>();
+    assert_eq!(flags, keys);
+    // The problem-file-only keys: the settings or flow as one table (files
+    // written before they were flags) and a maxamp reference gait.
+    let (flags, mut keys) = flags_and_keys::<FitRequest>();
+    keys.retain(|k| k != "fit");
+    assert_eq!(flags, keys);
+    let (flags, mut keys) = flags_and_keys::<MaxampRequest>();
+    keys.retain(|k| k != "flow" && k != "reference");
+    assert_eq!(flags, keys);
 }
 
 #[test]

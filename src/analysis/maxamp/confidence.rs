@@ -63,7 +63,7 @@ pub struct ConfidenceSolution {
 
 /// The keys `maxamp --confidence --json` adds beside the report's.
 #[derive(Debug, Clone, Serialize)]
-pub struct ConfidenceKeys<'a> {
+pub struct ConfidenceKeys {
     /// P.
     pub confidence: f64,
     /// Phi^-1(P): the level k that P is under a Normal limit, one region
@@ -74,19 +74,19 @@ pub struct ConfidenceKeys<'a> {
     /// Its Monte Carlo standard error.
     pub feasible_probability_se: Option<f64>,
     /// The whole estimate at the answer.
-    pub feasibility: Option<&'a Feasibility>,
+    pub feasibility: Option<Feasibility>,
 }
 
 impl ConfidenceSolution {
     /// The JSON keys of the answer beside the report's.
-    pub fn keys(&self) -> ConfidenceKeys<'_> {
+    pub fn keys(&self) -> ConfidenceKeys {
         let f = self.feasibility.as_ref();
         ConfidenceKeys {
             confidence: self.confidence,
             confidence_level_k: Normal::standard().inverse_cdf(self.confidence),
             feasible_probability: f.map(|f| f.feasible_probability),
             feasible_probability_se: f.map(|f| f.feasible_probability_se),
-            feasibility: f,
+            feasibility: f.cloned(),
         }
     }
 }
