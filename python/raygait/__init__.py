@@ -181,6 +181,9 @@ def fit(
     loss: str = "linear",
     loss_scale_mm: Optional[float] = None,
     likelihood_weights: bool = False,
+    ci: str = "wald",
+    boot: int = 200,
+    seed: int = 1,
     starts: int = 3,
     max_iters: int = 100,
     progress: Optional[Callable[[str, int, float], Any]] = None,
@@ -192,24 +195,36 @@ def fit(
     the limits at ``level`` k. ``period_s`` is fitted when None (the track
     must then span 1.5 cycles). ``fix`` / ``bounds`` hold unknowns fixed or
     bounded (names ``theta_max_deg``, ``nc``, ``ns``, ``delta_deg``,
-    ``phase``, ``period_s``). ``progress(run, iteration, merit)`` is called
-    with each solver step.
+    ``phase``, ``period_s``). ``ci`` is how the 95% intervals are made:
+    ``wald``, ``profile`` or ``bootstrap`` (``boot`` replicates, resampled
+    with ``seed``). ``progress(run, iteration, merit)`` is called with each
+    solver step. ``to_dict()`` equals ``raygait fit ... --json``.
     """
-    return _raygait.fit(
-        skel,
-        read_track(track),
-        regions,
-        period_s,
-        level=level,
-        fix=None if fix is None else dict(fix),
-        bounds=None if bounds is None else {k: tuple(v) for k, v in bounds.items()},
-        loss=loss,
-        loss_scale_mm=loss_scale_mm,
-        likelihood_weights=likelihood_weights,
-        starts=starts,
-        max_iters=max_iters,
-        progress=progress,
-    )
+    request = {
+        "period": period_s,
+        "level": float(level),
+        "fix": {} if fix is None else {k: float(v) for k, v in fix.items()},
+        "bounds": {} if bounds is None else {k: [float(v[0]), float(v[1])]
+                                              for k, v in bounds.items()},
+        "loss": loss,
+        "loss_scale": loss_scale_mm,
+        "likelihood_weights": bool(likelihood_weights),
+        "ci": ci,
+        "boot": _count("boot", boot),
+        "seed": _count("seed", seed),
+        "starts": _count("starts", starts),
+        "max_iters": _count("max_iters", max_iters),
+    }
+    return _raygait.fit(json.dumps(request), skel, read_track(track), regions, progress)
+
+
+def _count(name: str, value: int) -> int:
+    """A count the request takes, refused here when negative (not an
+    OverflowError deep in the bindings)."""
+    n = int(value)
+    if n < 0:
+        raise Error(f"{name}: {n} is negative")
+    return n
 
 
 def maxamp(
@@ -222,27 +237,51 @@ def maxamp(
     delta_ratio: Optional[float] = None,
     level: float = 0.0,
     target: str = "tip",
+    objective: str = "amplitude",
+    speed_m_s: Optional[float] = None,
+    frequency_hz: Optional[float] = None,
+    density_kg_m3: Optional[float] = None,
+    gait: Union[Fit, Gait, Mapping[str, float], PathLike, None] = None,
+    confidence: Optional[float] = None,
     steps: int = 100,
 ) -> MaxAmp:
-    """The largest feasible flap amplitude, as ``raygait maxamp`` finds it.
+    """The largest feasible flap, as ``raygait maxamp`` finds it.
 
     ``fix`` holds inputs at values (``theta_max_deg``, ``nc``, ``ns``,
     ``delta_deg``, ``phase``; the short names ``theta_max``, ``delta`` too),
     ``bounds`` bounds free ones, ``free`` frees more (e.g. ``["delta"]``),
     ``delta_ratio`` ties delta to theta_max. ``target`` is ``tip`` or
-    ``station:C``.
+    ``station:C``. ``objective`` is ``amplitude``, or, in the flow
+    ``speed_m_s`` / ``frequency_hz``, ``thrust``, ``efficiency`` or
+    ``thrust-per-power``. ``gait`` (a :class:`Fit`, a :class:`Gait`, a
+    mapping of the gait keys or a gait file) measures that gait's headroom:
+    its Nc, Ns, phase and up:down ratio are kept and theta_max searched.
+    ``confidence`` P is the largest amplitude that holds with probability at
+    least P (with a :class:`Fit` or a ``fit --json`` file, its gait
+    uncertain too). ``to_dict()`` equals ``raygait maxamp ... --json``.
     """
-    return _raygait.maxamp(
-        skel,
-        regions,
-        fix=_space(fix),
-        bounds=_space(bounds),
-        free=None if free is None else [_space_name(f) for f in free],
-        delta_ratio=delta_ratio,
-        level=level,
-        target=target,
-        steps=steps,
-    )
+    request = {
+        "fix": {} if fix is None else {k: float(v) for k, v in fix.items()},
+        "bounds": {} if bounds is None else {k: [float(v[0]), float(v[1])]
+                                              for k, v in bounds.items()},
+        "free": [] if free is None else list(free),
+        "delta_ratio": delta_ratio,
+        "level": float(level),
+        "target": target,
+        "objective": objective,
+        "speed": None if speed_m_s is None else float(speed_m_s),
+        "frequency": None if frequency_hz is None else float(frequency_hz),
+        "density": None if density_kg_m3 is None else float(density_kg_m3),
+        "confidence": None if confidence is None else float(confidence),
+        "steps": _count("steps", steps),
+    }
+    held = None
+    if isinstance(gait, Fit):
+        request["gait"] = "<Fit>"
+        held = json.dumps(gait.to_dict())
+    elif gait is not None:
+        request.update(_gait_keys(gait))
+    return _raygait.maxamp(json.dumps(request), skel, regions, held)
 
 
 def envelope(

@@ -1,6 +1,6 @@
 """Type stubs of the Rust extension raygait._raygait (re-exported by raygait)."""
 
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -165,13 +165,13 @@ class Fit:
         stations, cycle, model, unconstrained, data."""
 
 def fit(
+    request: str,
     skel: Skeleton,
     track: Track,
-    regions: Optional[Regions],
-    period_s: Optional[float],
-    **settings: Any,
+    regions: Optional[Regions] = None,
+    progress: Optional[Callable[[str, int, float], Any]] = None,
 ) -> Fit:
-    """Called by :func:`raygait.fit`, which documents the settings."""
+    """Called by :func:`raygait.fit`, which documents the request's keys."""
 
 class MaxAmp:
     """The largest feasible flap amplitude and the gait that gives it."""
@@ -185,10 +185,12 @@ class MaxAmp:
     @property
     def status(self) -> str: ...
     def to_dict(self) -> Dict[str, Any]:
-        """The report, as ``raygait maxamp --json`` prints it."""
+        """The answer, as ``raygait maxamp --json`` prints it."""
 
-def maxamp(skel: Skeleton, regions: Regions, **settings: Any) -> MaxAmp:
-    """Called by :func:`raygait.maxamp`, which documents the settings."""
+def maxamp(
+    request: str, skel: Skeleton, regions: Regions, fit: Optional[str] = None
+) -> MaxAmp:
+    """Called by :func:`raygait.maxamp`, which documents the request's keys."""
 
 class Envelope:
     """The largest feasible theta_max over a grid of two gait inputs."""

@@ -10,7 +10,9 @@ use crate::fin::{Regions, Skeleton};
 use crate::lib;
 use crate::track::Track;
 use pyo3::prelude::*;
+use raygait::request::fit::FitRequest;
 use raygait::request::hydro::HydroRequest;
+use raygait::request::maxamp::MaxampRequest;
 use raygait::request::simulate::SimulateRequest;
 use raygait::request::{self, Place, Request};
 
@@ -70,6 +72,8 @@ fn answer(
     lib(py.detach(move || match kind.as_str() {
         SimulateRequest::KIND => ask::<SimulateRequest>(&request, held),
         HydroRequest::KIND => ask::<HydroRequest>(&request, held),
+        FitRequest::KIND => ask::<FitRequest>(&request, held),
+        MaxampRequest::KIND => ask::<MaxampRequest>(&request, held),
         other => Err(unknown_kind(other)),
     }))
 }
@@ -82,6 +86,8 @@ fn request_defaults(kind: &str) -> PyResult<String> {
     lib(match kind {
         SimulateRequest::KIND => defaults::<SimulateRequest>(),
         HydroRequest::KIND => defaults::<HydroRequest>(),
+        FitRequest::KIND => defaults::<FitRequest>(),
+        MaxampRequest::KIND => defaults::<MaxampRequest>(),
         other => Err(unknown_kind(other)),
     })
 }

@@ -1,17 +1,20 @@
 //! The largest feasible flap and its map over two gait inputs: `maxamp`
-//! and `envelope` (the library's `analysis::maxamp` and
-//! `analysis::envelope`). Gait spaces are built through the library's
-//! serde form [`SpaceSpec`] (names `theta_max`, `nc`, `ns`, `delta`,
-//! `phase`; degrees for angles).
+//! (the library's request, `raygait::request::maxamp`) and `envelope`
+//! (`analysis::envelope`, its gait space through the serde form
+//! `SpaceSpec`: names `theta_max`, `nc`, `ns`, `delta`, `phase`; degrees
+//! for angles).
 
 use crate::fin::{Gait, Regions, Skeleton};
 use crate::{lib, to_python, Raised};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use raygait::analysis::envelope::{Axis, Demand, Envelope as LibEnvelope, EnvelopeSetup, Study};
-use raygait::analysis::maxamp::{maximize, MaxAmpReport, MaxAmpSettings, Model, SpaceSpec, Target};
+use raygait::analysis::maxamp::Target;
 use raygait::io::envelope::{FORMAT, VERSION};
-use raygait::model::regions::Limits;
+use raygait::io::gait::parse_gait;
+use raygait::request::maxamp::{MaxampAnswer, MaxampRequest};
+use raygait::request::Place;
+use raygait::solvers::progress::quiet;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -19,7 +22,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// The largest feasible flap amplitude and the gait that gives it.
 #[pyclass(module = "raygait", frozen)]
 pub struct MaxAmp {
-    report: MaxAmpReport,
+    answer: MaxampAnswer,
 }
 
 #[pymethods]
@@ -27,72 +30,58 @@ impl MaxAmp {
     /// The gait of the answer.
     #[getter]
     fn gait(&self) -> Gait {
-        let r = &self.report;
+        let r = &self.answer.report;
         Gait::new_deg(r.theta_max_deg, r.nc, r.ns, r.delta_deg, r.phase)
     }
 
     /// Peak-to-peak amplitude at the target (mm).
     #[getter]
     fn amplitude_mm(&self) -> f64 {
-        self.report.amplitude_mm
+        self.answer.report.amplitude_mm
     }
 
     /// Region whose limit binds; None when no strain limit binds.
     #[getter]
     fn binding_region(&self) -> Option<String> {
-        self.report.binding_region.clone()
+        self.answer.report.binding_region.clone()
     }
 
     /// How the search ended: `solved`, `max_iterations`, `infeasible`,
     /// `numerical_error`.
     #[getter]
     fn status(&self) -> &'static str {
-        self.report.status.name()
+        self.answer.report.status.name()
     }
 
-    /// The report, as `raygait maxamp --json` prints it.
+    /// The answer, as `raygait maxamp --json` prints it.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_python(py, &self.report)
+        to_python(py, &self.answer)
     }
 }
 
 /// The largest feasible amplitude; called by `raygait.maxamp`, which
-/// documents it.
+/// documents it. `request` is the maxamp request as JSON (the keys of
+/// `raygait maxamp`); the skeleton and regions in memory stand in for its
+/// files, and `fit`, a fit's JSON report, for its gait file.
 #[pyfunction]
-#[pyo3(signature = (skel, regions, *, fix=None, bounds=None, free=None, delta_ratio=None,
-    level=0.0, target="tip", steps=100))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (request, skel, regions, fit=None))]
 fn maxamp(
     py: Python<'_>,
+    request: &str,
     skel: PyRef<'_, Skeleton>,
     regions: PyRef<'_, Regions>,
-    fix: Option<BTreeMap<String, f64>>,
-    bounds: Option<BTreeMap<String, [f64; 2]>>,
-    free: Option<Vec<String>>,
-    delta_ratio: Option<f64>,
-    level: f64,
-    target: &str,
-    steps: usize,
+    fit: Option<&str>,
 ) -> PyResult<MaxAmp> {
-    let spec = SpaceSpec {
-        fix: fix.unwrap_or_default(),
-        bounds: bounds.unwrap_or_default(),
-        free: free.unwrap_or_default(),
-        delta_ratio,
-    };
-    let (sk, set) = (&skel.inner, &regions.inner);
-    py.detach(|| {
-        let limits = lib(Limits::new(sk, set, level))?;
-        let model = lib(Model::new(sk, &limits, lib(Target::parse(target))?))?;
-        let space = lib(spec.space())?;
-        let settings = MaxAmpSettings {
-            steps,
-            ..MaxAmpSettings::default()
-        };
-        let result = lib(maximize(&model, &space, &settings))?;
-        Ok(MaxAmp {
-            report: result.report(&model, &space, &settings),
-        })
+    let r: MaxampRequest = lib(raygait::request::from_json(request))?;
+    let mut at = Place::cwd()
+        .with_skeleton(skel.inner.clone())
+        .with_regions(regions.inner.clone());
+    if let Some(text) = fit {
+        at = at.with_gait(lib(parse_gait(text, std::path::Path::new("<Fit>")))?);
+    }
+    let outcome = lib(py.detach(|| raygait::request::answer(&r, &at, &quiet)))?;
+    Ok(MaxAmp {
+        answer: outcome.answer,
     })
 }
 

@@ -5,12 +5,11 @@ use crate::fin::{Gait, Regions, Skeleton};
 use crate::{lib, to_python, Raised};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
-use raygait::analysis::fit::{
-    fit_track_with, Constraint, FitCurves, FitOutcome, FitProgress, FitSettings, FitStep, Loss,
-};
+use raygait::analysis::fit::{FitCurves, FitOutcome, FitProgress, FitStep};
 use raygait::io::track::{parse_dlc, parse_tidy, read_track};
-use raygait::model::regions::Limits;
 use raygait::model::track::{DlcConfig, DlcOptions};
+use raygait::request::fit::FitRequest;
+use raygait::request::{Place, Request};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -223,74 +222,20 @@ impl Fit {
     }
 }
 
-/// The fit's settings from the keyword arguments (names as `raygait fit`).
-#[allow(clippy::too_many_arguments)]
-fn settings(
-    period_s: Option<f64>,
-    fix: BTreeMap<String, f64>,
-    bounds: BTreeMap<String, (f64, f64)>,
-    loss: &str,
-    loss_scale_mm: Option<f64>,
-    likelihood_weights: bool,
-    starts: usize,
-    max_iters: u64,
-) -> PyResult<FitSettings> {
-    let loss: Loss =
-        serde_json::from_value(serde_json::Value::String(loss.into())).map_err(|_| {
-            crate::Error::new_err(format!("loss `{loss}`: use linear, huber or soft-l1"))
-        })?;
-    let mut s = FitSettings {
-        loss,
-        loss_scale_mm,
-        likelihood_weights,
-        starts,
-        max_iters,
-        ..FitSettings::default()
-    };
-    for (name, v) in fix {
-        lib(s.fix.set(&name, v))?;
-    }
-    if let Some(p) = period_s {
-        lib(s.fix.set("period_s", p))?;
-    }
-    for (name, (lo, hi)) in bounds {
-        lib(s.bounds.set(&name, [lo, hi]))?;
-    }
-    Ok(s)
-}
-
 /// Fits a gait to a track; called by `raygait.fit`, which documents it.
+/// `request` is the fit request as JSON (the keys of `raygait fit`); the
+/// skeleton, track and regions in memory stand in for its files.
 #[pyfunction]
-#[pyo3(signature = (skel, track, regions=None, period_s=None, *, level=0.0, fix=None,
-    bounds=None, loss="linear", loss_scale_mm=None, likelihood_weights=false, starts=3,
-    max_iters=100, progress=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (request, skel, track, regions=None, progress=None))]
 fn fit(
     py: Python<'_>,
+    request: &str,
     skel: PyRef<'_, Skeleton>,
     track: PyRef<'_, Track>,
     regions: Option<PyRef<'_, Regions>>,
-    period_s: Option<f64>,
-    level: f64,
-    fix: Option<BTreeMap<String, f64>>,
-    bounds: Option<BTreeMap<String, (f64, f64)>>,
-    loss: &str,
-    loss_scale_mm: Option<f64>,
-    likelihood_weights: bool,
-    starts: usize,
-    max_iters: u64,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Fit> {
-    let s = settings(
-        period_s,
-        fix.unwrap_or_default(),
-        bounds.unwrap_or_default(),
-        loss,
-        loss_scale_mm,
-        likelihood_weights,
-        starts,
-        max_iters,
-    )?;
+    let r: FitRequest = lib(raygait::request::from_json(request))?;
     let raised: Arc<Raised> = Arc::default();
     let hook: Option<FitProgress> = progress.map(|cb| {
         let raised = raised.clone();
@@ -303,18 +248,21 @@ fn fit(
         });
         hook
     });
-    let (sk, tr) = (&skel.inner, &track.inner);
-    let set = regions.as_ref().map(|r| &r.inner);
+    let mut at = Place::cwd()
+        .with_skeleton(skel.inner.clone())
+        .with_track(track.inner.clone());
+    if let Some(r) = &regions {
+        at = at.with_regions(r.inner.clone());
+    }
     let outcome = py.detach(|| {
-        let limits = set.map(|set| Limits::new(sk, set, level)).transpose()?;
-        let constraint = limits.as_ref().map(|limits| Constraint { limits });
-        fit_track_with(sk, tr, constraint, &s, hook)
+        r.validate()?;
+        r.run_with(&at, hook)
     });
     if let Some(e) = raised.take() {
         return Err(e);
     }
     Ok(Fit {
-        outcome: lib(outcome)?,
+        outcome: lib(outcome)?.answer.outcome,
     })
 }
 

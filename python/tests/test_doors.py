@@ -8,7 +8,7 @@ import json
 import pytest
 
 import raygait as rg
-from conftest import cli, cli_json
+from conftest import COWNOSE_REGIONS, cli, cli_json
 
 GAIT = dict(theta_max_deg=1.45, nc=0.2, ns=0.2, delta_deg=0.5, phase=0.0)
 GAIT_ARGS = ["--theta-max", "1.45", "--nc", "0.2", "--ns", "0.2", "--delta", "0.5"]
@@ -62,3 +62,73 @@ def test_dir_lists_the_public_names_only():
     for private in ("Any", "Callable", "Mapping", "json", "os"):
         assert private not in names
     assert "hydro" in rg.__all__ and "Answer" in rg.__all__
+
+
+@pytest.fixture
+def unshipped_track(unshipped, tmp_path):
+    """A noisy synthetic track of a known gait on the unshipped skeleton."""
+    path = tmp_path / "track.csv"
+    done = cli("track", "synth", "--skeleton", str(unshipped), "--theta-max", "1.3",
+               "--nc", "0.35", "--ns", "0.15", "--delta", "0.2", "--frames", "60",
+               "--noise", "0.05", "--out-file", str(path))
+    assert done.returncode == 0, done.stderr
+    return path
+
+
+def test_fit_to_dict_equals_the_cli_json(unshipped, unshipped_track):
+    skel = rg.Skeleton.from_csv(unshipped)
+    regions = rg.Regions.from_toml(COWNOSE_REGIONS)
+    f = rg.fit(skel, str(unshipped_track), regions, period_s=1.0, fix={"phase": 0.0},
+               starts=2, ci="profile")
+    j = cli_json("fit", "--skeleton", str(unshipped), "--track", str(unshipped_track),
+                 "--regions", COWNOSE_REGIONS, "--period", "1", "--fix", "phase=0",
+                 "--starts", "2", "--ci", "profile", "--json")
+    assert f.to_dict() == j
+    assert abs(f.gait.nc - 0.35) < 0.05
+
+
+def test_maxamp_to_dict_equals_the_cli_json(unshipped):
+    skel = rg.Skeleton.from_csv(unshipped)
+    regions = rg.Regions.from_toml(COWNOSE_REGIONS)
+    best = rg.maxamp(skel, regions, fix={"nc": 0.3, "ns": 0.1}, delta_ratio=0.2,
+                     level=0.5, target="station:0.5", steps=48)
+    j = cli_json("maxamp", "--skeleton", str(unshipped), "--regions", COWNOSE_REGIONS,
+                 "--fix", "nc=0.3,ns=0.1", "--delta-ratio", "0.2", "--level", "0.5",
+                 "--target", "station:0.5", "--steps", "48", "--json")
+    assert best.to_dict() == j
+    assert best.status == "solved"
+
+
+def test_maxamp_headroom_of_a_fit_equals_the_cli_on_its_json(unshipped, unshipped_track,
+                                                               tmp_path):
+    skel = rg.Skeleton.from_csv(unshipped)
+    regions = rg.Regions.from_toml(COWNOSE_REGIONS)
+    f = rg.fit(skel, str(unshipped_track), period_s=1.0, fix={"phase": 0.0}, starts=2)
+    fit_file = tmp_path / "fit.json"
+    fit_file.write_text(json.dumps(f.to_dict()))
+    a = rg.maxamp(skel, regions, gait=f, confidence=0.9)
+    j = cli_json("maxamp", "--skeleton", str(unshipped), "--regions", COWNOSE_REGIONS,
+                 "--gait", str(fit_file), "--confidence", "0.9", "--json")
+    assert a.to_dict() == j
+    d = a.to_dict()
+    assert d["headroom_percent"] == pytest.approx(
+        100 * (d["amplitude_mm"] / d["given_amplitude_mm"] - 1), rel=1e-12)
+    by_file = rg.maxamp(skel, regions, gait=fit_file, confidence=0.9)
+    assert by_file.to_dict() == j
+
+
+def test_fit_and_maxamp_defaults_are_the_request_defaults():
+    fit = json.loads(rg._raygait.request_defaults("fit"))
+    sig = inspect.signature(rg.fit).parameters
+    for name in ("level", "loss", "likelihood_weights", "ci", "boot", "seed", "starts",
+                 "max_iters"):
+        assert sig[name].default == fit[name], name
+    assert sig["loss_scale_mm"].default is None and fit["loss_scale"] is None
+    assert sig["period_s"].default is None and fit["period"] is None
+    best = json.loads(rg._raygait.request_defaults("maxamp"))
+    sig = inspect.signature(rg.maxamp).parameters
+    for name in ("level", "target", "objective", "delta_ratio", "confidence", "steps"):
+        assert sig[name].default == best[name], name
+    for py, key in (("speed_m_s", "speed"), ("frequency_hz", "frequency"),
+                    ("density_kg_m3", "density"), ("gait", "gait")):
+        assert sig[py].default is None and best[key] is None, py
