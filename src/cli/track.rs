@@ -5,7 +5,7 @@ use super::gait::GaitArgs;
 use super::simulate::load;
 use anyhow::Context;
 use clap::{Args, Subcommand, ValueEnum};
-use raygait::io::track::read_track;
+use raygait::io::track::{dlc_csv, read_track, tidy_csv};
 use raygait::io::write_atomic;
 use raygait::model::skeleton::Skeleton;
 use raygait::model::track::{DlcConfig, Track, Vertical};
@@ -234,7 +234,7 @@ fn synth(a: SynthArgs) -> anyhow::Result<ExitCode> {
     let text = match a.format {
         Format::Tidy => {
             header.push(format!("Remake byte for byte with: {command}"));
-            track.tidy_csv(&header)
+            tidy_csv(&track, &header)
         }
         Format::Dlc => synth_dlc(&a, &skel, &track, header, &command)?,
     };
@@ -352,7 +352,7 @@ fn synth_dlc(
         dropout: a.dropout,
         seed: a.seed.wrapping_add(1),
     };
-    let (csv, config) = track.dlc_csv(&header, skel.chord(), &d);
+    let (csv, config) = dlc_csv(track, &header, skel.chord(), &d);
     let side = a
         .dlc_config_out
         .as_ref()

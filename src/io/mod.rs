@@ -1,5 +1,5 @@
 //! The io layer: every file format (one module per format family), the one
-//! reader and the one atomic writer.
+//! reader, the one CSV table writer and the one atomic writer.
 //!
 //! May use: every layer beneath it (`crate::analysis`, `crate::synth`,
 //! `crate::geometry`, `crate::model`, `crate::solvers`, `crate::error`).
@@ -27,6 +27,7 @@ pub mod regions;
 pub mod report;
 pub mod rigidity;
 pub mod skeleton;
+pub(crate) mod table;
 pub mod tensile;
 pub mod track;
 pub mod vtk;

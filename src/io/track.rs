@@ -20,13 +20,17 @@
 //!   empty or NaN, is masked.
 //!
 //! Both parsers hand their rows to the model's one validation
-//! (`crate::model::track::assemble`).
+//! (`crate::model::track::assemble`). A synthetic track
+//! ([`crate::synth::track`]) is written in either layout ([`tidy_csv`],
+//! [`dlc_csv`]).
 
 use crate::error::{toml_error, Error, InputError, Result};
 use crate::io::skeleton::parse_finite;
+use crate::io::table::{Cell, Table};
 use crate::model::track::{
     assemble, DlcConfig, DlcOptions, Raw, RestPlane, Track, DLC_COORDS, TIDY_HEADER,
 };
+use crate::synth::track::{DlcSynth, SynthTrack, DLC_SCORER};
 use std::path::Path;
 
 fn csv_reader(text: &str) -> csv::Reader<&[u8]> {
@@ -505,4 +509,53 @@ pub fn read_track(path: &Path, dlc: Option<&DlcOptions>) -> Result<Track> {
         )),
         (false, None) => parse_tidy(text, path),
     }
+}
+
+/// A synthetic track as tidy CSV, `comments` as leading `#` lines. z is
+/// written to 0.1 micrometre.
+pub fn tidy_csv(track: &SynthTrack, comments: &[String]) -> String {
+    let mut table = Table::new(comments, TIDY_HEADER.split(','));
+    let n = track.stations.len();
+    for (k, &t) in track.times.iter().enumerate() {
+        for (i, &c) in track.stations.iter().enumerate() {
+            table.row(&[t.into(), c.into(), Cell::Fixed(track.z_mm[k * n + i], 4)]);
+        }
+    }
+    table.finish()
+}
+
+/// A synthetic track as a DeepLabCut CSV (image y down, z up = -y),
+/// `comments` as leading `#` lines, and the sidecar config that reads it
+/// back. Body parts are `edge1..edgeN` in station order; x is chord-wise
+/// (`chord_mm` long).
+pub fn dlc_csv(
+    track: &SynthTrack,
+    comments: &[String],
+    chord_mm: f64,
+    d: &DlcSynth,
+) -> (String, DlcConfig) {
+    let dlc = track.to_dlc(chord_mm, d);
+    let mut scorer = vec!["scorer"];
+    let mut parts = vec!["bodyparts"];
+    let mut coords = vec!["coords"];
+    for p in &dlc.parts {
+        for c in DLC_COORDS {
+            scorer.push(DLC_SCORER);
+            parts.push(p);
+            coords.push(c);
+        }
+    }
+    let mut table = Table::new(comments, scorer);
+    table.text_row(parts);
+    table.text_row(coords);
+    let mut row = Vec::with_capacity(1 + 3 * dlc.parts.len());
+    for (k, frame) in dlc.frames.iter().enumerate() {
+        row.clear();
+        row.push(Cell::from(k));
+        for &[x, y, p] in frame {
+            row.extend([Cell::Fixed(x, 3), Cell::Fixed(y, 3), Cell::Fixed(p, 4)]);
+        }
+        table.row(&row);
+    }
+    (table.finish(), dlc.config)
 }

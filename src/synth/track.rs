@@ -10,9 +10,8 @@ use crate::model::gait::Gait;
 use crate::model::kinematics::{evaluate, EvalOptions, Stations, Workspace};
 use crate::model::limits;
 use crate::model::skeleton::Skeleton;
-use crate::model::track::{DlcConfig, Sample, Track, Vertical, DLC_COORDS, TIDY_HEADER};
+use crate::model::track::{DlcConfig, Sample, Track, Vertical};
 use crate::solvers::rng::SplitMix64;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// Inputs of a synthetic track.
@@ -125,49 +124,31 @@ pub struct DlcSynth {
     pub seed: u64,
 }
 
-impl SynthTrack {
-    /// The track as tidy CSV, `comments` as leading `#` lines. z is
-    /// written to 0.1 micrometre.
-    pub fn tidy_csv(&self, comments: &[String]) -> String {
-        let mut out: String = comments.iter().map(|c| format!("# {c}\n")).collect();
-        out.push_str(TIDY_HEADER);
-        out.push('\n');
-        let n = self.stations.len();
-        for (k, t) in self.times.iter().enumerate() {
-            for (i, c) in self.stations.iter().enumerate() {
-                let _ = writeln!(out, "{t},{c},{:.4}", self.z_mm[k * n + i]);
-            }
-        }
-        out
-    }
+/// The scorer of a synthetic DeepLabCut track.
+pub(crate) const DLC_SCORER: &str = "SYNTHETIC_raygait_track_synth";
 
-    /// The track as a DeepLabCut CSV (image y down, z up = -y) and the
-    /// sidecar config that reads it back. Body parts are `edge1..edgeN` in
-    /// station order; x is chord-wise (`chord_mm` long).
-    pub fn dlc_csv(&self, comments: &[String], chord_mm: f64, d: &DlcSynth) -> (String, DlcConfig) {
-        let mut out: String = comments.iter().map(|c| format!("# {c}\n")).collect();
+/// A synthetic track in DeepLabCut's layout (image y down, z up = -y).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct DlcTrack {
+    /// Body parts, `edge1..edgeN` in station order.
+    pub(crate) parts: Vec<String>,
+    /// Per frame, per body part: image x, y (px) and likelihood.
+    pub(crate) frames: Vec<Vec<[f64; 3]>>,
+    /// The sidecar config that reads the track back.
+    pub(crate) config: DlcConfig,
+}
+
+impl SynthTrack {
+    /// The track in DeepLabCut's layout and the sidecar config that reads
+    /// it back. Body parts are `edge1..edgeN` in station order; x is
+    /// chord-wise (`chord_mm` long).
+    pub(crate) fn to_dlc(&self, chord_mm: f64, d: &DlcSynth) -> DlcTrack {
         let n = self.stations.len();
         let parts: Vec<String> = (1..=n).map(|i| format!("edge{i}")).collect();
-        let scorer = "SYNTHETIC_raygait_track_synth";
-        let mut rows = [
-            String::from("scorer"),
-            String::from("bodyparts"),
-            String::from("coords"),
-        ];
-        for p in &parts {
-            for c in DLC_COORDS {
-                let _ = write!(rows[0], ",{scorer}");
-                let _ = write!(rows[1], ",{p}");
-                let _ = write!(rows[2], ",{c}");
-            }
-        }
-        for r in rows {
-            out.push_str(&r);
-            out.push('\n');
-        }
         let mut rng = SplitMix64(d.seed);
+        let mut frames = Vec::with_capacity(self.times.len());
         for k in 0..self.times.len() {
-            let _ = write!(out, "{k}");
+            let mut frame = Vec::with_capacity(n);
             for (i, c) in self.stations.iter().enumerate() {
                 let x = 50.0 + c * chord_mm * d.px_per_mm;
                 let mut y = d.zero_px - self.z_mm[k * n + i] * d.px_per_mm;
@@ -176,9 +157,9 @@ impl SynthTrack {
                     p = 0.01 + 0.29 * rng.uniform();
                     y += (rng.uniform() - 0.5) * 200.0;
                 }
-                let _ = write!(out, ",{x:.3},{y:.3},{p:.4}");
+                frame.push([x, y, p]);
             }
-            out.push('\n');
+            frames.push(frame);
         }
         let config = DlcConfig {
             fps: Some(self.fps),
@@ -189,11 +170,16 @@ impl SynthTrack {
             zero_px: Some(d.zero_px),
             individual: None,
             stations: parts
-                .into_iter()
+                .iter()
+                .cloned()
                 .zip(self.stations.iter().copied())
                 .collect(),
         };
-        (out, config)
+        DlcTrack {
+            parts,
+            frames,
+            config,
+        }
     }
 
     /// The track in memory (no rounding), labelled `source`.

@@ -604,7 +604,7 @@ fn masked_samples_change_nothing_but_the_count() {
         noise: 0.02,
         seed: 81,
     };
-    let text = synth_track(&skel, &p).expect("synth").tidy_csv(&[]);
+    let text = raygait::io::track::tidy_csv(&synth_track(&skel, &p).expect("synth"), &[]);
     let mut blanked = String::new();
     let mut dropped = String::new();
     for (i, line) in text.lines().enumerate() {
