@@ -6,7 +6,7 @@ use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use raygait::analysis::report::SimulateSummary;
-use raygait::io::skeleton::read_skeleton;
+use raygait::io::skeleton::{read_skeleton, skeleton_csv};
 use raygait::io::{fnv1a64, read};
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::{Limits, RegionSet, Verdict as LibVerdict};
@@ -90,7 +90,7 @@ impl Skeleton {
             ))
         })?;
         let inner = lib(generate(&params))?;
-        let checksum = fnv1a64(inner.to_csv(&[]).as_bytes());
+        let checksum = fnv1a64(skeleton_csv(&inner, &[]).as_bytes());
         let source = PathBuf::from("<synthetic skeleton>");
         Skeleton::new(py, inner, source, checksum, Vec::new())
     }

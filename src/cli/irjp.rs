@@ -7,6 +7,7 @@ use clap::Args;
 use raygait::geometry::irjp::{
     apply_pattern, default_pivot, length_change, slide_many, IrjpOptions, Pattern,
 };
+use raygait::io::skeleton::skeleton_csv;
 use raygait::io::write_atomic;
 use raygait::request::Fin;
 use std::path::PathBuf;
@@ -127,7 +128,7 @@ pub fn run(a: IrjpArgs) -> anyhow::Result<ExitCode> {
         ),
     );
     header.insert(1, format!("Remake with: {command}"));
-    write_atomic(&a.out_file, out.to_csv(&header).as_bytes())
+    write_atomic(&a.out_file, skeleton_csv(&out, &header).as_bytes())
         .with_context(|| "writing the skeleton")?;
     eprintln!(
         "wrote {}: R = {}, S = {}, {} links; largest joint move {:.4} mm (radial {}, joint {}); largest radial length change {:.2e} mm (radial {})",

@@ -3,6 +3,7 @@
 use super::simulate::load;
 use anyhow::Context;
 use clap::{Args, Subcommand};
+use raygait::io::skeleton::skeleton_csv;
 use raygait::io::write_atomic;
 use raygait::request::Fin;
 use raygait::synth::skeleton::{self as synth, Planform, SynthParams};
@@ -125,7 +126,7 @@ fn synth_cmd(a: SynthArgs) -> anyhow::Result<ExitCode> {
         .map_or_else(|| "skeleton".into(), |s| s.to_string_lossy().into_owned());
     command.push_str(&format!(" --out-file {}", a.out_file.display()));
     let skel = synth::generate(&p)?;
-    let text = skel.to_csv(&synth::header(&p, &name, &command));
+    let text = skeleton_csv(&skel, &synth::header(&p, &name, &command));
     write_atomic(&a.out_file, text.as_bytes()).with_context(|| "writing the skeleton")?;
     eprintln!(
         "wrote {}: R = {}, S = {}, {} links, chord {:.1} mm, span {:.1} mm",

@@ -1,8 +1,10 @@
 //! The joint-table CSV (`radial,joint,x,y,z`, mm): read, parsed and built
-//! into a [`Skeleton`]. The skeleton's invariants are the model's
-//! ([`Skeleton::from_rows`]); this module only turns bytes into rows.
+//! into a [`Skeleton`], and written from one. The skeleton's invariants are
+//! the model's ([`Skeleton::from_rows`]); this module only turns bytes into
+//! rows and rows into bytes.
 
 use crate::error::{Error, InputError, Result};
+use crate::io::table::{Cell, Table};
 use crate::model::limits;
 use crate::model::skeleton::{JointRow, Skeleton, SkeletonOptions, JOINT_HEADER};
 use nalgebra::Point3;
@@ -18,6 +20,20 @@ pub fn read_joint_table(path: &Path) -> Result<Vec<JointRow>> {
 pub fn read_skeleton(path: &Path, opts: SkeletonOptions) -> Result<(Skeleton, Vec<String>)> {
     let rows = read_joint_table(path)?;
     Skeleton::from_rows(&rows, path, opts)
+}
+
+/// The joint table of `skel`'s (flattened) rest pose, as CSV text with
+/// `comments` as leading `#` lines. Values are written in Rust's shortest
+/// round-trip form, so reading the text back gives the same skeleton bit
+/// for bit.
+pub fn skeleton_csv(skel: &Skeleton, comments: &[String]) -> String {
+    let mut table = Table::new(comments, JOINT_HEADER.split(','));
+    for r in 1..=skel.radials() {
+        for (j, p) in skel.radial_joints(r).iter().enumerate() {
+            table.row(&[r.into(), j.into(), p.x.into(), p.y.into(), Cell::Int(0)]);
+        }
+    }
+    table.finish()
 }
 
 /// How the lines of a reconstruction's provenance block start: the one

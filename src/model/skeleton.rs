@@ -458,27 +458,6 @@ impl Skeleton {
     pub fn link_area(&self) -> f64 {
         self.links.iter().map(|l| l.area).sum()
     }
-
-    /// The joint table of the (flattened) rest pose, as CSV text with
-    /// `comments` as leading `#` lines. Values are written in Rust's
-    /// shortest round-trip form, so reading the text back gives the same
-    /// skeleton bit for bit.
-    pub fn to_csv(&self, comments: &[String]) -> String {
-        let mut out = String::new();
-        for c in comments {
-            out.push_str("# ");
-            out.push_str(c);
-            out.push('\n');
-        }
-        out.push_str(JOINT_HEADER);
-        out.push('\n');
-        for r in 1..=self.radials() {
-            for (j, p) in self.radial_joints(r).iter().enumerate() {
-                out.push_str(&format!("{r},{j},{},{},0\n", p.x, p.y));
-            }
-        }
-        out
-    }
 }
 
 /// The margin joint with the largest rest x (the fin tip); the first such

@@ -12,6 +12,7 @@ use crate::analysis::sensitivity::{EdgeMotion, MidspanTrailingEdge};
 use crate::error::Result;
 use crate::geometry::irjp::{apply_pattern, IrjpOptions, Pattern};
 use crate::geometry::transplant::{transplant, Transplant, TransplantSettings};
+use crate::io::skeleton::skeleton_csv;
 use crate::io::OutputSet;
 use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
@@ -425,7 +426,7 @@ fn write_transplant(
         "scaled to the target span and aspect ratio. See raygait's transplant module.".into(),
         format!("Remake with: raygait run {}", problem_file.display()),
     ]);
-    out.write("transplant.csv", skel.to_csv(&header).as_bytes())?;
+    out.write("transplant.csv", skeleton_csv(skel, &header).as_bytes())?;
     out.write("summary.json", json(rep)?.as_bytes())?;
     out.write("sweep.csv", sweep_csv(&rep.sweep).as_bytes())?;
     save(

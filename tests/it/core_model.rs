@@ -290,7 +290,7 @@ fn derivatives_match_finite_differences_on_seeded_random_gaits() {
 fn skeleton_csv_round_trips_exactly() {
     for name in ["cownose", "atlantic"] {
         let skel = skeleton(name);
-        let text = skel.to_csv(&["round trip".into()]);
+        let text = raygait::io::skeleton::skeleton_csv(&skel, &["round trip".into()]);
         let rows = raygait::io::skeleton::parse_joint_table(text.as_bytes(), "rt.csv".as_ref())
             .expect("parse");
         let (back, warnings) =

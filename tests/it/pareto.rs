@@ -190,7 +190,11 @@ fn hydro_pareto_command_writes_table_and_figure_with_the_species_mark() {
     // A skeleton that is not a shipped species' has no Table 1 mark.
     let other = temp_dir("pareto-other");
     let skel_file = other.join("fin.csv");
-    std::fs::write(&skel_file, small_fin().to_csv(&[])).unwrap();
+    std::fs::write(
+        &skel_file,
+        raygait::io::skeleton::skeleton_csv(&small_fin(), &[]),
+    )
+    .unwrap();
     let regions = other.join("uniform.toml");
     std::fs::write(
         &regions,

@@ -116,7 +116,7 @@ proptest! {
 
     #[test]
     fn skeleton_written_and_read_back_is_identical(skel in skeletons()) {
-        let text = skel.to_csv(&["property test".into()]);
+        let text = raygait::io::skeleton::skeleton_csv(&skel, &["property test".into()]);
         let rows = raygait::io::skeleton::parse_joint_table(text.as_bytes(), Path::new("p.csv"))
             .expect("parse");
         let (back, warnings) = Skeleton::from_rows(&rows, Path::new("p.csv"), Default::default())

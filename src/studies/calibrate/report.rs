@@ -4,7 +4,7 @@
 
 use super::{synth_params, CalibrateProblem, CalibrateReport};
 use crate::error::Result;
-use crate::io::skeleton::PROVENANCE;
+use crate::io::skeleton::{skeleton_csv, PROVENANCE};
 use crate::studies::file::ProblemFile;
 use crate::synth::skeleton::generate;
 use std::fmt::Write as _;
@@ -163,7 +163,7 @@ pub(super) fn reconstructed(
             ),
             format!("The same joints under a plain synthetic header: {cmd}"),
         ]);
-        files.push((format!("{name}.csv"), skel.to_csv(&header)));
+        files.push((format!("{name}.csv"), skeleton_csv(&skel, &header)));
     }
     Ok(files)
 }
