@@ -3,11 +3,10 @@
 
 use clap::{Args, Subcommand};
 use raygait::analysis::rigidity::{Align, RigidityOptions};
-use raygait::io::rigidity::check_files;
+use raygait::io::rigidity::{check_files, synth_pair_csv};
 use raygait::io::skeleton::read_joint_table;
 use raygait::io::write_atomic;
 use raygait::plot::rigidity::RadialFigure;
-use raygait::synth::rigidity::synth_pair;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -60,7 +59,7 @@ enum RigidityCmd {
 /// Runs `rigidity`.
 pub fn run(a: RigidityArgs) -> anyhow::Result<ExitCode> {
     if let Some(RigidityCmd::Synth { out }) = a.cmd {
-        for (name, text) in synth_pair()? {
+        for (name, text) in synth_pair_csv()? {
             let p = out.join(name);
             write_atomic(&p, text.as_bytes())?;
             super::wrote(&p);

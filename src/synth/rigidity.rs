@@ -8,10 +8,9 @@
 
 use crate::error::{Error, Result};
 use crate::model::chain::Chain;
-use crate::model::skeleton::JOINT_HEADER;
 use crate::solvers::rng::SplitMix64;
 use crate::synth::skeleton::{generate, SynthParams};
-use nalgebra::Vector3;
+use nalgebra::{Point3, Vector3};
 
 /// The command that remakes the shipped example pair.
 pub const REMAKE: &str = "raygait rigidity synth --out data/rigidity";
@@ -23,9 +22,21 @@ const SYNTH_RADIALS: [usize; 2] = [9, 17];
 /// theta_max + delta of the cownose Table 1 inputs, the fin flexed upward.
 const SYNTH_HINGE_DEG: f64 = 1.95;
 
-/// The synthetic example pair: (file name, text) of the flat and the
-/// deformed scan of radials 9 and 17 of the synthetic cownose skeleton.
-pub fn synth_pair() -> Result<Vec<(String, String)>> {
+/// One synthetic scan: its file name, its header lines and its joints as
+/// (radial, joint, position in mm), in file order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SynthScan {
+    /// File name.
+    pub name: String,
+    /// Header lines (without the `# `).
+    pub comments: Vec<String>,
+    /// The digitized joints.
+    pub joints: Vec<(usize, usize, Point3<f64>)>,
+}
+
+/// The synthetic example pair: the flat and the deformed scan of radials 9
+/// and 17 of the synthetic cownose skeleton.
+pub fn synth_pair() -> Result<[SynthScan; 2]> {
     let skel = generate(&SynthParams::cownose())?;
     let mut rng = SplitMix64(0x0C7_5CA4);
     let table = Vector3::new(0.0, 0.0, 35.0);
@@ -36,8 +47,8 @@ pub fn synth_pair() -> Result<Vec<(String, String)>> {
         .map(|r| r.to_string())
         .collect::<Vec<_>>()
         .join(" and ");
-    let common = |what: &str| -> String {
-        [
+    let common = |what: &str| -> Vec<String> {
+        vec![
             format!("SYNTHETIC {what} CT scan of cownose radials {list}: not CT data. Made by raygait"),
             "(src/synth/rigidity.rs, synth_pair) from the synthetic skeleton data/skeletons/legacy_cownose.csv"
                 .into(),
@@ -45,20 +56,28 @@ pub fn synth_pair() -> Result<Vec<(String, String)>> {
                 "(generator preset cownose), with Gaussian digitizing noise of SD {noise} mm on every coordinate."
             ),
         ]
-        .iter()
-        .map(|l| format!("# {l}\n"))
-        .collect()
     };
-    let mut flat = common("flat");
-    flat.push_str("# The rest joints of those radials at the scanner-table height z = 35 mm.\n");
-    let mut deformed = common("deformed");
-    deformed.push_str(&format!(
-        "# The model's rigid segments and hinge joints posed with every hinge at {SYNTH_HINGE_DEG} deg\n# (theta_s = s * {SYNTH_HINGE_DEG} deg: theta_max + delta of Table 1, the fin flexed upward),\n# the specimen moved by (1.2, -0.8, 0) mm on the table. `raygait rigidity` should recover\n# those angles to within the noise.\n"
-    ));
-    for text in [&mut flat, &mut deformed] {
-        text.push_str(&format!("# Remake byte for byte with: {REMAKE}\n"));
-        text.push_str(JOINT_HEADER);
-        text.push('\n');
+    let mut flat = SynthScan {
+        name: "cownose_flat.csv".into(),
+        comments: common("flat"),
+        joints: Vec::new(),
+    };
+    flat.comments
+        .push("The rest joints of those radials at the scanner-table height z = 35 mm.".into());
+    let mut deformed = SynthScan {
+        name: "cownose_deformed.csv".into(),
+        comments: common("deformed"),
+        joints: Vec::new(),
+    };
+    deformed.comments.extend([
+        format!("The model's rigid segments and hinge joints posed with every hinge at {SYNTH_HINGE_DEG} deg"),
+        format!("(theta_s = s * {SYNTH_HINGE_DEG} deg: theta_max + delta of Table 1, the fin flexed upward),"),
+        "the specimen moved by (1.2, -0.8, 0) mm on the table. `raygait rigidity` should recover".into(),
+        "those angles to within the noise.".into(),
+    ]);
+    for scan in [&mut flat, &mut deformed] {
+        scan.comments
+            .push(format!("Remake byte for byte with: {REMAKE}"));
     }
     for &r in &SYNTH_RADIALS {
         let rest = skel.radial_joints(r);
@@ -75,18 +94,13 @@ pub fn synth_pair() -> Result<Vec<(String, String)>> {
         for (j, p) in rest.iter().enumerate() {
             let q = p.coords + table;
             let e = Vector3::new(rng.normal(), rng.normal(), rng.normal()) * noise;
-            let q = q + e;
-            flat.push_str(&format!("{r},{j},{:.3},{:.3},{:.3}\n", q.x, q.y, q.z));
+            flat.joints.push((r, j, Point3::from(q + e)));
         }
         for (j, p) in posed.iter().enumerate() {
             let q = rest[0].coords + table + moved + p.coords;
             let e = Vector3::new(rng.normal(), rng.normal(), rng.normal()) * noise;
-            let q = q + e;
-            deformed.push_str(&format!("{r},{j},{:.3},{:.3},{:.3}\n", q.x, q.y, q.z));
+            deformed.joints.push((r, j, Point3::from(q + e)));
         }
     }
-    Ok(vec![
-        ("cownose_flat.csv".into(), flat),
-        ("cownose_deformed.csv".into(), deformed),
-    ])
+    Ok([flat, deformed])
 }
