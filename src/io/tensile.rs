@@ -59,8 +59,9 @@ use crate::analysis::tensile::{LimitsReport, Sample, Sites, MAX_STRAIN, MIN_ROWS
 use crate::error::{toml_error, Error, InputError, Location, Result};
 use crate::io::read_text;
 use crate::io::skeleton::parse_finite;
+use crate::io::table::{Cell, Table};
 use crate::model::regions::{Region, RegionSet};
-use crate::synth::tensile::{generate, REGION_FILES};
+use crate::synth::tensile::{generate, SynthContents, REGION_FILES};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -682,26 +683,26 @@ pub fn parse_sites(text: &str, path: &Path) -> Result<Sites> {
 impl LimitsReport {
     /// Per-sample results as CSV.
     pub fn samples_csv(&self) -> String {
-        let mut out = String::from(
-            "file,species,fin,site,gauge_length_mm,rows,peak_load_n,peak_strain,failure_strain,failure_line,failure_time_s\n",
+        let mut table = Table::new(
+            &[],
+            "file,species,fin,site,gauge_length_mm,rows,peak_load_n,peak_strain,failure_strain,failure_line,failure_time_s".split(','),
         );
         for s in &self.samples {
-            out.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{},{},{}\n",
-                s.file,
-                s.species,
-                s.fin,
-                s.site,
-                s.gauge_length_mm,
-                s.rows,
-                s.peak_load_n,
-                s.peak_strain,
-                s.failure_strain,
-                s.failure_line,
-                s.failure_time_s
-            ));
+            table.row(&[
+                (&s.file).into(),
+                (&s.species).into(),
+                (&s.fin).into(),
+                (&s.site).into(),
+                s.gauge_length_mm.into(),
+                s.rows.into(),
+                s.peak_load_n.into(),
+                s.peak_strain.into(),
+                s.failure_strain.into(),
+                s.failure_line.into(),
+                s.failure_time_s.into(),
+            ]);
         }
-        out
+        table.finish()
     }
 }
 
@@ -713,8 +714,27 @@ pub fn write_synth_set(out: &Path) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     for f in generate([&cownose?, &atlantic?])? {
         let p = out.join(&f.path);
-        crate::io::write_atomic(&p, f.text.as_bytes())?;
+        let text = match f.contents {
+            SynthContents::Record { comments, rows } => record_csv(&comments, &rows),
+            SynthContents::Toml(text) => text,
+        };
+        crate::io::write_atomic(&p, text.as_bytes())?;
         written.push(p);
     }
     Ok(written)
+}
+
+/// A synthetic tensile record: `comments` as leading `#` lines, then
+/// [`RECORD_HEADER`] and the rows (time to 0.1 s, load and displacement to
+/// 0.1 mN and 0.1 um).
+fn record_csv(comments: &[String], rows: &[[f64; 3]]) -> String {
+    let mut table = Table::new(comments, RECORD_HEADER.split(','));
+    for &[t, load, disp] in rows {
+        table.row(&[
+            Cell::Fixed(t, 1),
+            Cell::Fixed(load, 4),
+            Cell::Fixed(disp, 4),
+        ]);
+    }
+    table.finish()
 }

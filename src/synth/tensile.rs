@@ -92,17 +92,34 @@ fn curve(e: f64, ep: f64, ef: f64) -> f64 {
     f * (1.0 - 0.06 * (-w * w).exp())
 }
 
-/// One generated file: its path relative to the output folder and its text.
+/// One generated file: its path relative to the output folder and its
+/// contents.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SynthFile {
     /// Path relative to the output folder.
     pub path: PathBuf,
     /// Contents.
-    pub text: String,
+    pub contents: SynthContents,
 }
 
-fn header(d: &Design, what: &str) -> String {
-    [
+/// What a generated file holds.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SynthContents {
+    /// A tensile record: its header lines (without the `# `) and its rows of
+    /// time (s), load (N) and extensometer displacement (mm).
+    Record {
+        /// Header lines.
+        comments: Vec<String>,
+        /// Rows: time, load, displacement.
+        rows: Vec<[f64; 3]>,
+    },
+    /// The text of a TOML file (the sites, the sidecar).
+    Toml(String),
+}
+
+/// The provenance lines of a generated file (without the `# `).
+fn header(d: &Design, what: &str) -> Vec<String> {
+    vec![
         format!("SYNTHETIC {what}, not from a real tensile test. Made by raygait's generator"),
         "(src/tensile/synth.rs) to the test design of Russo et al. (2015): failure where the load"
             .into(),
@@ -114,17 +131,19 @@ fn header(d: &Design, what: &str) -> String {
         ),
         format!("Remake byte for byte with: {REMAKE}"),
     ]
-    .iter()
-    .map(|l| format!("# {l}\n"))
-    .collect()
+}
+
+/// `lines` as TOML comments.
+fn toml_comments(lines: &[String]) -> String {
+    lines.iter().map(|l| format!("# {l}\n")).collect()
 }
 
 fn generate_species(d: &Design, set: &RegionSet) -> Result<Vec<SynthFile>> {
     let mut rng = SplitMix64(d.seed);
     let dir = PathBuf::from(d.key);
     let mut files = Vec::new();
-    let mut sidecar = header(d, "sidecar of the tensile records in this folder");
-    let mut sites = header(d, "sites of the tensile tests");
+    let mut sidecar = toml_comments(&header(d, "sidecar of the tensile records in this folder"));
+    let mut sites = toml_comments(&header(d, "sites of the tensile tests"));
     sites.push_str(&format!(
         "# Site polygons in u = x/span, v = (y - y_min)/chord, copied from {}.\n",
         d.regions_file
@@ -177,24 +196,24 @@ fn generate_species(d: &Design, set: &RegionSet) -> Result<Vec<SynthFile>> {
             let rate = 0.001;
             let rows = 140.0;
             let dt = (2.0 * e_end * gauge / rate / (rows - 1.0)).round() / 2.0;
-            let mut text = header(d, "tensile record");
-            text.push_str(&format!(
-                "# Designed failure strain {:.5} (the analysis measures it from the curve).\n",
-                ef
+            let mut comments = header(d, "tensile record");
+            comments.push(format!(
+                "Designed failure strain {ef:.5} (the analysis measures it from the curve)."
             ));
             if d.in_header {
-                text.push_str(&format!(
-                    "# gauge_length_mm: {gauge:.1}\n# species: {}\n# fin: {fin_name}\n# site: {site}\n",
-                    d.key
-                ));
+                comments.extend([
+                    format!("gauge_length_mm: {gauge:.1}"),
+                    format!("species: {}", d.key),
+                    format!("fin: {fin_name}"),
+                    format!("site: {site}"),
+                ]);
             } else {
                 sidecar.push_str(&format!(
                     "\n[[sample]]\nfile = \"{name}\"\ngauge_length_mm = {gauge:.1}\nspecies = \"{}\"\nfin = \"{fin_name}\"\nsite = \"{site}\"\n",
                     d.key
                 ));
             }
-            text.push_str(crate::model::regions::RECORD_HEADER);
-            text.push('\n');
+            let mut rows = Vec::new();
             let mut i = 0usize;
             loop {
                 let t = i as f64 * dt;
@@ -204,23 +223,23 @@ fn generate_species(d: &Design, set: &RegionSet) -> Result<Vec<SynthFile>> {
                 }
                 let load = peak * curve(e, ep, ef) + 0.004 * peak * rng.normal();
                 let disp = offset + e * gauge + 0.0008 * rng.normal();
-                text.push_str(&format!("{t:.1},{load:.4},{disp:.4}\n"));
+                rows.push([t, load, disp]);
                 i += 1;
             }
             files.push(SynthFile {
                 path: dir.join(name),
-                text,
+                contents: SynthContents::Record { comments, rows },
             });
         }
     }
     files.push(SynthFile {
         path: dir.join("sites.toml"),
-        text: sites,
+        contents: SynthContents::Toml(sites),
     });
     if !d.in_header {
         files.push(SynthFile {
             path: dir.join(crate::model::regions::SIDECAR_NAME),
-            text: sidecar,
+            contents: SynthContents::Toml(sidecar),
         });
     }
     Ok(files)
