@@ -6,26 +6,27 @@
 
 use crate::analysis::sensitivity::sobol::{MorrisResult, SobolResult};
 use crate::analysis::sensitivity::JointGradient;
+use crate::io::table::Table;
 use crate::model::kinematics::Workspace;
 use crate::model::regions::{Limits, RegionSet, Verdict};
 use crate::model::skeleton::Skeleton;
-use std::fmt::Write as _;
+
+/// The contract columns of the links table.
+const LINKS_HEADER: &str = "radial,joint,peak_strain,rest_length_mm,area_mm2";
 
 /// The links table `radial,joint,peak_strain,rest_length_mm,area_mm2`.
 pub fn links_csv(skel: &Skeleton, ws: &Workspace) -> String {
-    let mut out = String::from("radial,joint,peak_strain,rest_length_mm,area_mm2\n");
+    let mut table = Table::new(&[], LINKS_HEADER.split(','));
     for (l, link) in skel.links().iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{}",
-            link.radial,
-            link.joint,
-            ws.peak_strain(l),
-            link.rest_length,
-            link.area
-        );
+        table.row(&[
+            link.radial.into(),
+            link.joint.into(),
+            ws.peak_strain(l).into(),
+            link.rest_length.into(),
+            link.area.into(),
+        ]);
     }
-    out
+    table.finish()
 }
 
 /// The links table with region columns after the contract columns:
@@ -41,80 +42,92 @@ pub fn links_csv_with_regions(
     limits: &Limits,
     verdict: &Verdict,
 ) -> String {
-    let mut out = String::from(
-        "radial,joint,peak_strain,rest_length_mm,area_mm2,region,limit,share_of_limit,failure_probability\n",
-    );
+    let regions = "region,limit,share_of_limit,failure_probability".split(',');
+    let mut table = Table::new(&[], LINKS_HEADER.split(',').chain(regions));
     for (l, link) in skel.links().iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{}",
-            link.radial,
-            link.joint,
-            ws.peak_strain(l),
-            link.rest_length,
-            link.area,
-            csv_field(&set.regions[limits.region_of[l]].name),
-            limits.link[l],
-            verdict.link_share[l],
-            verdict.link_failure_probability[l]
-        );
+        table.row(&[
+            link.radial.into(),
+            link.joint.into(),
+            ws.peak_strain(l).into(),
+            link.rest_length.into(),
+            link.area.into(),
+            (&set.regions[limits.region_of[l]].name).into(),
+            limits.link[l].into(),
+            verdict.link_share[l].into(),
+            verdict.link_failure_probability[l].into(),
+        ]);
     }
-    out
-}
-
-/// A CSV field, quoted when it holds a comma, quote or line break.
-pub fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
+    table.finish()
 }
 
 /// The positions table `step,radial,joint,x,y,z` (mm); step k is phase k/N.
 /// Needs a workspace built with `record`.
 pub fn positions_csv(skel: &Skeleton, ws: &Workspace) -> String {
-    let mut out = String::from("step,radial,joint,x,y,z\n");
+    let mut table = Table::new(&[], "step,radial,joint,x,y,z".split(','));
     for k in 0..ws.samples() {
         for r in 1..=skel.radials() {
             for j in 0..=skel.segments(r) {
                 let p = ws.position(k, r, j);
-                let _ = writeln!(out, "{k},{r},{j},{},{},{}", p[0], p[1], p[2]);
+                table.row(&[
+                    k.into(),
+                    r.into(),
+                    j.into(),
+                    p[0].into(),
+                    p[1].into(),
+                    p[2].into(),
+                ]);
             }
         }
     }
-    out
+    table.finish()
 }
 
 /// The joint map as CSV `radial,joint,x_mm,y_mm,outward_per_mm,inward_per_mm`.
 pub fn joint_map_csv(map: &[JointGradient]) -> String {
-    let mut s = String::from("radial,joint,x_mm,y_mm,outward_per_mm,inward_per_mm\n");
+    let mut table = Table::new(
+        &[],
+        "radial,joint,x_mm,y_mm,outward_per_mm,inward_per_mm".split(','),
+    );
     for g in map {
-        s.push_str(&format!(
-            "{},{},{},{},{},{}\n",
-            g.radial, g.joint, g.x_mm, g.y_mm, g.outward_per_mm, g.inward_per_mm
-        ));
+        table.row(&[
+            g.radial.into(),
+            g.joint.into(),
+            g.x_mm.into(),
+            g.y_mm.into(),
+            g.outward_per_mm.into(),
+            g.inward_per_mm.into(),
+        ]);
     }
-    s
+    table.finish()
 }
 
 /// The indices as CSV `factor,s1,s1_lo,s1_hi,st,st_lo,st_hi`.
 pub fn sobol_csv(r: &SobolResult) -> String {
-    let mut s = String::from("factor,s1,s1_lo,s1_hi,st,st_lo,st_hi\n");
+    let mut table = Table::new(&[], "factor,s1,s1_lo,s1_hi,st,st_lo,st_hi".split(','));
     for i in &r.indices {
-        s.push_str(&format!(
-            "{},{},{},{},{},{},{}\n",
-            i.name, i.s1, i.s1_lo, i.s1_hi, i.st, i.st_lo, i.st_hi
-        ));
+        table.row(&[
+            (&i.name).into(),
+            i.s1.into(),
+            i.s1_lo.into(),
+            i.s1_hi.into(),
+            i.st.into(),
+            i.st_lo.into(),
+            i.st_hi.into(),
+        ]);
     }
-    s
+    table.finish()
 }
 
 /// The effects as CSV `factor,mu,mu_star,sigma`.
 pub fn morris_csv(r: &MorrisResult) -> String {
-    let mut s = String::from("factor,mu,mu_star,sigma\n");
+    let mut table = Table::new(&[], "factor,mu,mu_star,sigma".split(','));
     for e in &r.effects {
-        s.push_str(&format!("{},{},{},{}\n", e.name, e.mu, e.mu_star, e.sigma));
+        table.row(&[
+            (&e.name).into(),
+            e.mu.into(),
+            e.mu_star.into(),
+            e.sigma.into(),
+        ]);
     }
-    s
+    table.finish()
 }

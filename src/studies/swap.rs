@@ -17,8 +17,9 @@
 //! `scale = "per_map"` gives each map its own.
 
 use crate::error::{Error, InputError, Result};
-use crate::io::report::{csv_field, links_csv_with_regions};
+use crate::io::report::links_csv_with_regions;
 use crate::io::skeleton::provenance;
+use crate::io::table::Table;
 use crate::io::OutputSet;
 use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
@@ -362,29 +363,29 @@ pub fn measure_row(
 
 /// The table as CSV (strains and fractions as fractions).
 pub fn swap_csv(rows: &[SwapRow]) -> String {
-    let mut out = String::from(
-        "skeleton,inputs,peak_strain,peak_radial,peak_joint,peak_u,peak_v,area_below_5pct,max_share_of_limit,exceed_area_fraction,feasible,regions_over,paper\n",
+    let mut table = Table::new(
+        &[],
+        "skeleton,inputs,peak_strain,peak_radial,peak_joint,peak_u,peak_v,area_below_5pct,max_share_of_limit,exceed_area_fraction,feasible,regions_over,paper".split(','),
     );
     for r in rows {
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            csv_field(&r.skeleton),
-            csv_field(&r.inputs),
-            r.peak_strain,
-            r.peak_radial,
-            r.peak_joint,
-            r.peak_u,
-            r.peak_v,
-            r.area_below_5pct,
-            r.max_share_of_limit,
-            r.exceed_area_fraction,
-            r.feasible,
-            csv_field(&r.regions_over.join(" ")),
-            csv_field(&r.paper)
-        );
+        let regions_over = r.regions_over.join(" ");
+        table.row(&[
+            (&r.skeleton).into(),
+            (&r.inputs).into(),
+            r.peak_strain.into(),
+            r.peak_radial.into(),
+            r.peak_joint.into(),
+            r.peak_u.into(),
+            r.peak_v.into(),
+            r.area_below_5pct.into(),
+            r.max_share_of_limit.into(),
+            r.exceed_area_fraction.into(),
+            r.feasible.into(),
+            (&regions_over).into(),
+            (&r.paper).into(),
+        ]);
     }
-    out
+    table.finish()
 }
 
 /// The table as markdown (percent).
