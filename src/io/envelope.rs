@@ -17,9 +17,9 @@
 
 use crate::analysis::envelope::{Cell, CellLimit, Envelope, EnvelopeConfig, Shard, Study};
 use crate::error::{Error, InputError, Result};
+use crate::io::table::{Cell as Field, Table};
 use crate::io::{fnv1a64, write_atomic};
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -214,17 +214,24 @@ impl Envelope {
     pub fn to_csv(&self) -> String {
         let c = &self.config;
         let hydro = c.objective.is_hydro();
-        let best_head = if hydro {
-            format!(",{},theta_at_best_deg", c.objective.key())
-        } else {
-            String::new()
-        };
-        let mut out = format!(
-            "{},{},theta_max_deg,amplitude_mm,amplitude_per_chord,max_amplitude_mm,theta_at_max_amplitude_deg,limit,binding_region,binding_radial,binding_joint,status{best_head}\n",
+        let mut header = vec![
             c.x.param.name(),
-            c.y.param.name()
-        );
-        let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+            c.y.param.name(),
+            "theta_max_deg",
+            "amplitude_mm",
+            "amplitude_per_chord",
+            "max_amplitude_mm",
+            "theta_at_max_amplitude_deg",
+            "limit",
+            "binding_region",
+            "binding_radial",
+            "binding_joint",
+            "status",
+        ];
+        if hydro {
+            header.extend([c.objective.key(), "theta_at_best_deg"]);
+        }
+        let mut table = Table::new(&[], header);
         for cell in &self.cells {
             let limit = match cell.limit {
                 Some(CellLimit::Strain) => "strain",
@@ -232,31 +239,26 @@ impl Envelope {
                 Some(CellLimit::Infeasible) => "infeasible",
                 None => "",
             };
-            let best = if hydro {
-                format!(",{},{}", opt(cell.best_value), opt(cell.theta_at_best_deg))
-            } else {
-                String::new()
-            };
-            let _ = writeln!(
-                out,
-                "{},{},{},{},{},{},{},{},{},{},{},{}{best}",
-                cell.x,
-                cell.y,
-                opt(cell.theta_max_deg),
-                opt(cell.amplitude_mm),
-                opt(cell.amplitude_mm.map(|a| a / c.chord_mm)),
-                opt(cell.max_amplitude_mm),
-                opt(cell.theta_at_max_amplitude_deg),
-                limit,
-                cell.binding_region.as_deref().unwrap_or(""),
-                cell.binding_link
-                    .map_or(String::new(), |l| l.radial.to_string()),
-                cell.binding_link
-                    .map_or(String::new(), |l| l.joint.to_string()),
-                cell.status.name()
-            );
+            let mut row: Vec<Field> = vec![
+                cell.x.into(),
+                cell.y.into(),
+                cell.theta_max_deg.into(),
+                cell.amplitude_mm.into(),
+                cell.amplitude_mm.map(|a| a / c.chord_mm).into(),
+                cell.max_amplitude_mm.into(),
+                cell.theta_at_max_amplitude_deg.into(),
+                limit.into(),
+                cell.binding_region.as_deref().into(),
+                cell.binding_link.map(|l| l.radial).into(),
+                cell.binding_link.map(|l| l.joint).into(),
+                cell.status.name().into(),
+            ];
+            if hydro {
+                row.extend([Field::from(cell.best_value), cell.theta_at_best_deg.into()]);
+            }
+            table.row(&row);
         }
-        out
+        table.finish()
     }
 }
 
