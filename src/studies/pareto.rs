@@ -10,6 +10,7 @@ use crate::analysis::envelope::table1;
 use crate::analysis::hydro::{estimate, HydroSettings, HydroWorkspace};
 use crate::analysis::maxamp::{Model, ParetoFront};
 use crate::error::{Error, Result};
+use crate::io::table::Table;
 use crate::io::OutputSet;
 use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
@@ -107,29 +108,28 @@ impl ParetoReport {
     /// thrust_floor_n,theta_max_deg,nc,ns,delta_deg,phase,binding_region,
     /// status`, by increasing thrust.
     pub fn to_csv(&self) -> String {
-        let mut out = String::from(
-            "thrust_n,efficiency,power_w,strouhal,thrust_floor_n,theta_max_deg,nc,ns,delta_deg,phase,binding_region,status\n",
+        let mut table = Table::new(
+            &[],
+            "thrust_n,efficiency,power_w,strouhal,thrust_floor_n,theta_max_deg,nc,ns,delta_deg,phase,binding_region,status".split(','),
         );
         for p in &self.front.points {
             let g = &p.gait;
-            let _ = writeln!(
-                out,
-                "{},{},{},{},{},{},{},{},{},{},{},{}",
-                p.thrust_n,
-                p.efficiency,
-                p.power_w,
-                p.strouhal,
-                p.thrust_floor_n.map_or(String::new(), |f| f.to_string()),
-                g.theta_max_deg,
-                g.nc,
-                g.ns,
-                g.delta_deg,
-                g.phase,
-                p.binding_region.as_deref().unwrap_or(""),
-                p.status.name()
-            );
+            table.row(&[
+                p.thrust_n.into(),
+                p.efficiency.into(),
+                p.power_w.into(),
+                p.strouhal.into(),
+                p.thrust_floor_n.into(),
+                g.theta_max_deg.into(),
+                g.nc.into(),
+                g.ns.into(),
+                g.delta_deg.into(),
+                g.phase.into(),
+                p.binding_region.as_deref().into(),
+                p.status.name().into(),
+            ]);
         }
-        out
+        table.finish()
     }
 
     /// The front as a short text table.

@@ -5,6 +5,7 @@
 use super::{synth_params, CalibrateProblem, CalibrateReport};
 use crate::error::Result;
 use crate::io::skeleton::{skeleton_csv, PROVENANCE};
+use crate::io::table::{Cell, Table};
 use crate::studies::file::ProblemFile;
 use crate::synth::skeleton::generate;
 use std::fmt::Write as _;
@@ -15,37 +16,27 @@ impl CalibrateReport {
     /// finding (empty when refused).
     pub fn csv(&self) -> String {
         let ids: Vec<&str> = self.robustness.iter().map(|r| r.id.as_str()).collect();
-        let mut out = String::from("sample");
-        for d in &self.dims {
-            let _ = write!(out, ",{}", d.key());
-        }
-        let _ = writeln!(
-            out,
-            ",refused,calibrate_held,worst_margin,{}",
-            ids.join(",")
-        );
+        let keys: Vec<String> = self.dims.iter().map(|d| d.key()).collect();
+        let mut header = vec!["sample"];
+        header.extend(keys.iter().map(String::as_str));
+        header.extend(["refused", "calibrate_held", "worst_margin"]);
+        header.extend(&ids);
+        let mut table = Table::new(&[], header);
         for s in &self.samples {
-            let _ = write!(out, "{}", s.index);
-            for d in &self.dims {
-                let _ = write!(out, ",{}", s.parameters[&d.key()]);
-            }
-            let margin = s.worst_margin.map(|m| m.to_string()).unwrap_or_default();
-            let _ = write!(
-                out,
-                ",{},{},{margin}",
-                u8::from(s.refused.is_some()),
-                s.calibrate_held
+            let mut row = vec![Cell::from(s.index)];
+            row.extend(keys.iter().map(|k| Cell::from(s.parameters[k])));
+            row.extend([
+                Cell::from(u8::from(s.refused.is_some())),
+                s.calibrate_held.into(),
+                s.worst_margin.into(),
+            ]);
+            row.extend(
+                ids.iter()
+                    .map(|id| Cell::from(s.holds.get(*id).map(|&h| u8::from(h)))),
             );
-            for id in &ids {
-                let v = s
-                    .holds
-                    .get(*id)
-                    .map_or(String::new(), |&h| u8::from(h).to_string());
-                let _ = write!(out, ",{v}");
-            }
-            out.push('\n');
+            table.row(&row);
         }
-        out
+        table.finish()
     }
 
     /// The robustness table, the chosen sample and its held-out outcome.

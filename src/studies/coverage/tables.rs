@@ -3,75 +3,80 @@
 
 use super::{CoverageReport, FitStatus, NX, UNKNOWN_NAMES};
 use crate::analysis::fit::CiMethod;
+use crate::io::table::{Cell, Table};
 use std::fmt::Write as _;
-
-fn opt(v: Option<f64>) -> String {
-    v.map(|v| v.to_string()).unwrap_or_default()
-}
 
 impl CoverageReport {
     /// The coverage table as CSV, one row per skeleton, method and
     /// parameter.
     pub fn coverage_csv(&self) -> String {
-        let mut out = String::from(
-            "skeleton,method,parameter,with_interval,without_interval,covered,coverage,se\n",
+        let mut table = Table::new(
+            &[],
+            "skeleton,method,parameter,with_interval,without_interval,covered,coverage,se"
+                .split(','),
         );
         for c in &self.coverage {
-            let _ = writeln!(
-                out,
-                "{},{},{},{},{},{},{},{}",
-                c.skeleton,
-                c.method.name(),
-                c.parameter,
-                c.with_interval,
-                c.without_interval,
-                c.covered,
-                opt(c.coverage),
-                opt(c.se)
-            );
+            table.row(&[
+                (&c.skeleton).into(),
+                c.method.name().into(),
+                (&c.parameter).into(),
+                c.with_interval.into(),
+                c.without_interval.into(),
+                c.covered.into(),
+                c.coverage.into(),
+                c.se.into(),
+            ]);
         }
-        out
+        table.finish()
     }
 
     /// Every fit of every replicate as CSV: its truth, noise and seeds,
     /// status (or `error`), time, and per unknown the estimate, the
     /// interval ends and 0/1 covered (empty without an interval).
     pub fn replicates_csv(&self) -> String {
-        let mut out = String::from("skeleton,replicate,method,noise,track_seed,boot_seed");
+        let mut header: Vec<String> = "skeleton,replicate,method,noise,track_seed,boot_seed"
+            .split(',')
+            .map(String::from)
+            .collect();
+        header.extend(UNKNOWN_NAMES.map(|n| format!("true_{n}")));
+        header.extend(["status".into(), "ms".into()]);
         for n in UNKNOWN_NAMES {
-            let _ = write!(out, ",true_{n}");
+            header.extend([
+                n.into(),
+                format!("{n}_lo"),
+                format!("{n}_hi"),
+                format!("{n}_covered"),
+            ]);
         }
-        out.push_str(",status,ms");
-        for n in UNKNOWN_NAMES {
-            let _ = write!(out, ",{n},{n}_lo,{n}_hi,{n}_covered");
-        }
-        out.push('\n');
+        let mut table = Table::new(&[], header);
         for r in &self.replicate_fits {
             for f in &r.fits {
-                let _ = write!(
-                    out,
-                    "{},{},{},{},{},{}",
-                    r.skeleton,
-                    r.index,
-                    f.method.name(),
-                    r.noise,
-                    r.track_seed,
-                    r.boot_seed
-                );
-                for t in r.truth {
-                    let _ = write!(out, ",{t}");
-                }
-                let status = f.status.map_or("error", FitStatus::name);
-                let _ = write!(out, ",{status},{:.3}", f.ms);
+                let mut row = vec![
+                    Cell::from(&r.skeleton),
+                    r.index.into(),
+                    f.method.name().into(),
+                    r.noise.into(),
+                    r.track_seed.into(),
+                    r.boot_seed.into(),
+                ];
+                row.extend(r.truth.map(Cell::from));
+                row.extend([
+                    f.status.map_or("error", FitStatus::name).into(),
+                    Cell::Fixed(f.ms, 3),
+                ]);
                 for j in 0..NX {
                     let [lo, hi] = f.ci95[j].map_or([None, None], |[a, b]| [Some(a), Some(b)]);
-                    let cov = f.covered[j].map_or(String::new(), |c| u8::from(c).to_string());
-                    let _ = write!(out, ",{},{},{},{cov}", opt(f.estimate[j]), opt(lo), opt(hi));
+                    row.extend([
+                        Cell::from(f.estimate[j]),
+                        lo.into(),
+                        hi.into(),
+                        f.covered[j].map(u8::from).into(),
+                    ]);
                 }
-                out.push('\n');
+                table.row(&row);
             }
         }
-        out
+        table.finish()
     }
 
     /// The coverage table (percent, +- one SE), the cost and failures per
