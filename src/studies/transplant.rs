@@ -13,6 +13,7 @@ use crate::error::Result;
 use crate::geometry::irjp::{apply_pattern, IrjpOptions, Pattern};
 use crate::geometry::transplant::{transplant, Transplant, TransplantSettings};
 use crate::io::skeleton::skeleton_csv;
+use crate::io::table::{Cell, Table};
 use crate::io::OutputSet;
 use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
@@ -478,22 +479,27 @@ fn figure11_lines(f: &Figure11, paper: Option<PaperFigures>) -> Vec<String> {
 /// `sweep.csv`: one row per angle, the reason in the last column when the
 /// skeleton was refused.
 fn sweep_csv(sweep: &[SweepPoint]) -> String {
-    let mut csv = String::from("alpha_deg,amplitude_mm,max_segments,refused\n");
+    let mut table = Table::new(
+        &[],
+        "alpha_deg,amplitude_mm,max_segments,refused".split(','),
+    );
     for s in sweep {
         match (s.amplitude_mm, &s.refused) {
-            (Some(a), _) => csv.push_str(&format!(
-                "{},{a},{},\n",
-                s.alpha_deg,
-                s.max_segments.unwrap_or(0)
-            )),
-            (None, r) => csv.push_str(&format!(
-                "{},,,\"{}\"\n",
-                s.alpha_deg,
-                r.clone().unwrap_or_default().replace('"', "'")
-            )),
+            (Some(a), _) => table.row(&[
+                s.alpha_deg.into(),
+                a.into(),
+                s.max_segments.unwrap_or(0).into(),
+                Cell::Empty,
+            ]),
+            (None, r) => table.row(&[
+                s.alpha_deg.into(),
+                Cell::Empty,
+                Cell::Empty,
+                r.as_deref().unwrap_or_default().into(),
+            ]),
         }
     }
-    csv
+    table.finish()
 }
 
 /// The three peak-strain maps (target, transplant, transplant under part 2)
