@@ -36,12 +36,12 @@ use crate::error::{Error, InputError, Result};
 use crate::model::skeleton::JointRow;
 use crate::solvers::lm::{levenberg_marquardt, LmStatus};
 use nalgebra::{DVector, Point3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
 /// How the deformed scan is registered to the flat one.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Align {
     /// Root joints coincide; the scans share their axes.

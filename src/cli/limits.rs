@@ -1,8 +1,9 @@
-//! `raygait limits`: tensile records to a region file; `limits synth`
-//! writes the synthetic test set.
+//! `raygait limits`: tensile records to a region file
+//! (`raygait::request::limits`); `limits synth` writes the synthetic test
+//! set.
 
 use clap::{Args, Subcommand};
-use raygait::studies::tensile::{run_limits, LimitsOutput};
+use raygait::request::limits::LimitsRequest;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -11,32 +12,8 @@ use std::process::ExitCode;
 pub struct LimitsArgs {
     #[command(subcommand)]
     cmd: Option<LimitsCmd>,
-    /// Tensile records: folders (every .csv in them, with their
-    /// samples.toml) and/or files (.csv records, .toml sidecars).
-    #[arg(long, num_args = 1.., required = true, value_name = "DIR|FILE")]
-    tests: Vec<PathBuf>,
-    /// One SITES.toml per species: where each site lies on the fin.
-    #[arg(long, num_args = 1.., required = true, value_name = "SITES.toml")]
-    sites: Vec<PathBuf>,
-    /// The region file to write. With several species, `_<species>` is
-    /// added to its name, or `{species}` in it is replaced.
-    #[arg(
-        long,
-        alias = "out",
-        default_value = "regions.toml",
-        value_name = "FILE"
-    )]
-    out_file: PathBuf,
-    /// Folder for the figures (curves_<species>, bars_<species>; SVG and
-    /// PNG). Default: the region file's folder.
-    #[arg(long, alias = "plots", value_name = "DIR")]
-    plot_dir: Option<PathBuf>,
-    /// Draw no figures.
-    #[arg(long, conflicts_with = "plot_dir")]
-    no_plots: bool,
-    /// Also write the per-sample results as CSV.
-    #[arg(long, value_name = "FILE")]
-    samples_csv: Option<PathBuf>,
+    #[command(flatten)]
+    request: LimitsRequest,
     /// Print the report as JSON instead of the human summary.
     #[arg(long)]
     json: bool,
@@ -63,31 +40,5 @@ pub fn run(a: LimitsArgs) -> anyhow::Result<ExitCode> {
         );
         return Ok(ExitCode::SUCCESS);
     }
-    let plots = if a.no_plots {
-        None
-    } else {
-        Some(a.plot_dir.clone().unwrap_or_else(|| {
-            a.out_file
-                .parent()
-                .filter(|d| !d.as_os_str().is_empty())
-                .map_or_else(|| PathBuf::from("."), PathBuf::from)
-        }))
-    };
-    let out = LimitsOutput {
-        regions: a.out_file.clone(),
-        plots,
-        samples_csv: a.samples_csv.clone(),
-        json: None,
-    };
-    let outcome = run_limits(&a.tests, &a.sites, &out)?;
-    let report = &outcome.analysis.report;
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(report)?);
-    } else {
-        println!("{}", report.human());
-    }
-    for p in &outcome.written {
-        super::wrote(p);
-    }
-    Ok(ExitCode::SUCCESS)
+    super::answer(&a.request, a.json)
 }

@@ -78,7 +78,12 @@ pub fn answer_strict<R: raygait::request::Request>(
     if json {
         println!("{}", raygait::request::to_json(&outcome.answer)?);
     } else {
-        println!("{}", outcome.answer.human());
+        // The commands that only write files say so on stderr and leave
+        // stdout empty.
+        let human = outcome.answer.human();
+        if !human.is_empty() {
+            println!("{human}");
+        }
     }
     Ok(if strict && !outcome.answer.succeeded() {
         ExitCode::from(3)

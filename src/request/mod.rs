@@ -24,7 +24,12 @@ mod pieces;
 mod place;
 
 pub mod hydro;
+pub mod irjp;
+pub mod limits;
+pub mod rigidity;
 pub mod simulate;
+pub mod skeleton_synth;
+pub mod track_synth;
 
 pub use keys::{allowed_keys, from_json, from_toml, Unknown};
 pub use pieces::{Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report};

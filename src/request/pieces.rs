@@ -340,6 +340,14 @@ impl PathOrFlag {
     }
 }
 
+/// The file of an `out_file` key, which the question needs: the `what`
+/// it writes.
+pub(crate) fn out_file(at: &Place, p: &Option<PathBuf>, what: &str) -> Result<PathBuf> {
+    p.as_deref()
+        .map(|p| at.resolve(p))
+        .ok_or_else(|| Error::setting("out_file", format!("name the {what} to write")))
+}
+
 /// Refuses a non-finite `value` of setting `item`.
 pub(crate) fn finite(item: &str, value: f64) -> Result<()> {
     if value.is_finite() {

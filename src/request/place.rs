@@ -103,15 +103,31 @@ impl Place {
     /// is refused here, naming the problem and the key; on the command line
     /// the reader names the file itself.
     pub fn input(&self, item: &str, p: &Path) -> Result<PathBuf> {
+        self.named(item, p, Path::is_file, "no such file")
+    }
+
+    /// An input file or folder named by key `item`, refused as
+    /// [`Place::input`] refuses a missing file.
+    pub fn entry(&self, item: &str, p: &Path) -> Result<PathBuf> {
+        self.named(item, p, Path::exists, "no such file or folder")
+    }
+
+    fn named(
+        &self,
+        item: &str,
+        p: &Path,
+        found: fn(&Path) -> bool,
+        reason: &str,
+    ) -> Result<PathBuf> {
         let full = self.resolve(p);
         match &self.file {
-            Some(problem) if !full.is_file() => Err(Error::input(
+            Some(problem) if !found(&full) => Err(Error::input(
                 problem,
                 None,
                 InputError::MissingFile {
                     item: item.into(),
                     target: full.display().to_string(),
-                    reason: "no such file".into(),
+                    reason: reason.into(),
                 },
             )),
             _ => Ok(full),

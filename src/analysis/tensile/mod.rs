@@ -24,7 +24,7 @@
 //!
 //! The record, sidecar and sites file formats and their readers are
 //! `crate::io::tensile`; the run that writes region files and figures is
-//! `crate::studies::tensile`.
+//! the `limits` request, `crate::request::limits`.
 
 pub mod stats;
 
