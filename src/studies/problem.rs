@@ -21,6 +21,10 @@ use crate::model::track::DlcConfig;
 use crate::request::{
     self, hydro::HydroRequest, simulate::SimulateRequest, Answer, Place, Request,
 };
+use crate::request::{
+    irjp::IrjpRequest, limits::LimitsRequest, rigidity::RigidityRequest,
+    skeleton_synth::SkeletonSynthRequest, track_synth::TrackSynthRequest,
+};
 use crate::solvers::progress::{quiet, OnProgress};
 use crate::studies::file::ProblemFile;
 use serde::Deserialize;
@@ -39,8 +43,27 @@ pub enum Problem {
     Hydro(HydroRequest),
     /// Every skeleton under every species' inputs (see [`crate::studies::swap`]).
     Swap(crate::studies::swap::SwapProblem),
-    /// Tensile records to regional failure limits.
-    Limits(LimitsProblem),
+    /// Tensile records to regional failure limits (read by
+    /// [`crate::request::from_toml`]; `output_dir` defaults to
+    /// `out/<problem name>`).
+    #[serde(skip)]
+    Limits(LimitsRequest),
+    /// The rigid-segment check of scanned radials (read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Rigidity(RigidityRequest),
+    /// A skeleton's joint pattern changed (read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Irjp(IrjpRequest),
+    /// A synthetic skeleton (`kind = "skeleton_synth"`, read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    SkeletonSynth(SkeletonSynthRequest),
+    /// A synthetic track (`kind = "track_synth"`, read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    TrackSynth(TrackSynthRequest),
     /// The largest feasible amplitude (see [`crate::analysis::maxamp`]).
     Maxamp(MaxampProblem),
     /// An envelope over a grid of two gait inputs (see [`crate::analysis::envelope`]).
@@ -158,32 +181,6 @@ fn default_target() -> Target {
     Target::Tip
 }
 
-/// `kind = "limits"`: tensile records to regional failure limits (see
-/// [`crate::analysis::tensile`]). Writes `regions.toml` (one `regions_<species>.toml`
-/// per species when there are several), `limits.json`, `samples.csv` and
-/// the figures to `output_dir`.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LimitsProblem {
-    /// Free text shown in reports.
-    #[serde(default)]
-    pub title: String,
-    /// Folders and files of tensile records (as `raygait limits --tests`).
-    pub tests: Vec<PathBuf>,
-    /// One sites file per species.
-    pub sites: Vec<PathBuf>,
-    /// Output folder.
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
-    /// Draw the figures (default true).
-    #[serde(default = "default_true")]
-    pub plots: bool,
-}
-
-fn default_true() -> bool {
-    true
-}
-
 fn default_steps() -> usize {
     100
 }
@@ -209,6 +206,11 @@ pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
     let problem = match kind.as_deref() {
         Some(SimulateRequest::KIND) => Problem::Simulate(request::from_toml(text, file)?),
         Some(HydroRequest::KIND) => Problem::Hydro(request::from_toml(text, file)?),
+        Some(LimitsRequest::KIND) => Problem::Limits(request::from_toml(text, file)?),
+        Some(RigidityRequest::KIND) => Problem::Rigidity(request::from_toml(text, file)?),
+        Some(IrjpRequest::KIND) => Problem::Irjp(request::from_toml(text, file)?),
+        Some(SkeletonSynthRequest::KIND) => Problem::SkeletonSynth(request::from_toml(text, file)?),
+        Some(TrackSynthRequest::KIND) => Problem::TrackSynth(request::from_toml(text, file)?),
         _ => toml::from_str(text).map_err(|e| toml_error(text, file, &e))?,
     };
     Ok(LoadedProblem {
@@ -240,7 +242,11 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Simulate(r) => run_request(lp, r),
         Problem::Hydro(r) => run_request(lp, r),
         Problem::Swap(p) => crate::studies::swap::run_swap(&lp.file, p),
-        Problem::Limits(p) => run_limits(lp, p),
+        Problem::Limits(r) => run_request(lp, r),
+        Problem::Rigidity(r) => run_request(lp, r),
+        Problem::Irjp(r) => run_request(lp, r),
+        Problem::SkeletonSynth(r) => run_request(lp, r),
+        Problem::TrackSynth(r) => run_request(lp, r),
         Problem::Maxamp(p) => run_maxamp(lp, p),
         Problem::Envelope(p) => run_envelope(lp, p, progress),
         Problem::Transplant(p) => run_transplant(lp, p),
@@ -262,6 +268,11 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
     match &lp.problem {
         Problem::Simulate(r) => request_json(lp, r),
         Problem::Hydro(r) => request_json(lp, r),
+        Problem::Limits(r) => request_json(lp, r),
+        Problem::Rigidity(r) => request_json(lp, r),
+        Problem::Irjp(r) => request_json(lp, r),
+        Problem::SkeletonSynth(r) => request_json(lp, r),
+        Problem::TrackSynth(r) => request_json(lp, r),
         Problem::Findings(p) => {
             let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
             Ok((crate::studies::experiments::json(&report)?, Vec::new()))
@@ -271,7 +282,7 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
             None,
             InputError::other(
                 None,
-                "`run --json` prints the report of the request kinds (simulate, hydro) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
+                "`run --json` prints the report of the request kinds (simulate, hydro, limits, rigidity, irjp, skeleton_synth, track_synth) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
             ),
         )),
     }
@@ -477,61 +488,6 @@ fn run_global(
     Ok(lines)
 }
 
-fn run_limits(lp: &LoadedProblem, p: &LimitsProblem) -> Result<Vec<String>> {
-    let resolve_all = |item: &str, list: &[PathBuf]| -> Result<Vec<PathBuf>> {
-        if list.is_empty() {
-            return Err(Error::input(
-                &lp.file.path,
-                None,
-                InputError::OutOfRange {
-                    item: item.into(),
-                    value: "[]".into(),
-                    reason: "name at least one path".into(),
-                },
-            ));
-        }
-        list.iter()
-            .map(|q| {
-                let full = lp.file.resolve(q);
-                if full.exists() {
-                    Ok(full)
-                } else {
-                    Err(Error::input(
-                        &lp.file.path,
-                        None,
-                        InputError::MissingFile {
-                            item: item.into(),
-                            target: full.display().to_string(),
-                            reason: "no such file or folder".into(),
-                        },
-                    ))
-                }
-            })
-            .collect()
-    };
-    let tests = resolve_all("tests", &p.tests)?;
-    let sites = resolve_all("sites", &p.sites)?;
-    let dir = lp.file.output_dir(&p.output_dir);
-    let out = crate::studies::tensile::LimitsOutput {
-        regions: dir.join("regions.toml"),
-        plots: p.plots.then(|| dir.clone()),
-        samples_csv: Some(dir.join("samples.csv")),
-        json: Some(dir.join("limits.json")),
-    };
-    let outcome = crate::studies::tensile::run_limits(&tests, &sites, &out)?;
-    let mut lines = Vec::new();
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
-    lines.push(outcome.analysis.report.human());
-    lines.push(format!(
-        "wrote {} ({} files)",
-        dir.display(),
-        outcome.written.len()
-    ));
-    Ok(lines)
-}
-
 fn run_maxamp(lp: &LoadedProblem, p: &MaxampProblem) -> Result<Vec<String>> {
     let (skel, mut lines) = lp.file.skeleton("skeleton", &p.skeleton, p.max_rest_z)?;
     let set = RegionSet::read(&lp.file.existing("regions", &p.regions)?)?;
@@ -674,7 +630,10 @@ fn run_request<R: Request>(lp: &LoadedProblem, r: &R) -> Result<Vec<String>> {
     if let Some(title) = title_of(r) {
         lines.push(title);
     }
-    lines.push(outcome.answer.human());
+    let human = outcome.answer.human();
+    if !human.is_empty() {
+        lines.push(human);
+    }
     lines.extend(wrote);
     Ok(lines)
 }
