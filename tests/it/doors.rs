@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 /// A folder with a synthetic skeleton that no file of the checkout holds
 /// (a narrower cownose with more radials and another joint pattern).
-fn unshipped(name: &str) -> (PathBuf, PathBuf) {
+pub(crate) fn unshipped(name: &str) -> (PathBuf, PathBuf) {
     let dir = temp_dir(name);
     let skel = dir.join("fin.csv");
     let (code, _, err) = raygait(
@@ -55,7 +55,7 @@ fn library<R: Request>(problem: &Path) -> serde_json::Value {
 }
 
 /// The three doors on one question: `cli` args, a problem file of `body`.
-fn three_doors<R: Request>(dir: &Path, cli: &[&str], body: &str) -> serde_json::Value {
+pub(crate) fn three_doors<R: Request>(dir: &Path, cli: &[&str], body: &str) -> serde_json::Value {
     let (code, out, err) = raygait(cli, Some(dir));
     assert_eq!(code, 0, "{err}");
     let problem = dir.join(format!("{}.toml", R::KIND));
@@ -150,9 +150,9 @@ fn hydro_answers_alike_through_every_door() {
 
 /// The request and a clap parser over it, as `cli/` flattens it.
 #[derive(Parser)]
-struct Flags<R: clap::Args> {
+pub(crate) struct Flags<R: clap::Args> {
     #[command(flatten)]
-    request: R,
+    pub(crate) request: R,
 }
 
 #[test]
