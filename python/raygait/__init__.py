@@ -49,9 +49,12 @@ __all__ = [
     "envelope",
     "fit",
     "hydro",
+    "irjp",
+    "limits",
     "maxamp",
     "read_deeplabcut",
     "read_track",
+    "rigidity",
     "simulate",
     "track_dataframe",
     "verdict",
@@ -361,6 +364,118 @@ def hydro(
         "gradient": bool(gradient),
     }
     return _ask("hydro", request, skel)
+
+
+def _paths(paths: Union[PathLike, Sequence[PathLike]]) -> list:
+    """One path or several, as the request's list of paths."""
+    if isinstance(paths, (str, os.PathLike)):
+        return [os.fspath(paths)]
+    return [os.fspath(p) for p in paths]
+
+
+def _path(p: Optional[PathLike]) -> Optional[str]:
+    return None if p is None else os.fspath(p)
+
+
+def limits(
+    tests: Union[PathLike, Sequence[PathLike]],
+    sites: Union[PathLike, Sequence[PathLike]],
+    *,
+    out_file: PathLike = "regions.toml",
+    plot_dir: Optional[PathLike] = None,
+    no_plots: bool = False,
+    samples_csv: Optional[PathLike] = None,
+    output_dir: Optional[PathLike] = None,
+    title: Optional[str] = None,
+) -> Answer:
+    """Tensile records to regional failure limits, as ``raygait limits``
+    computes them (Russo et al. 2015, section 2): failure strains per
+    sample, per-region mean/SD/n, Welch's t-test between species and one
+    ANOVA per species. ``tests`` are folders of records (with their
+    samples.toml) and/or record files; ``sites`` one SITES.toml per
+    species. Writes the region file ``out_file`` (``_<species>`` added with
+    several species), the figures (to ``plot_dir``, default the region
+    file's folder; none with ``no_plots``) and ``samples_csv`` if named.
+    ``to_dict()`` equals ``raygait limits ... --json``.
+    """
+    request = {
+        "tests": _paths(tests),
+        "sites": _paths(sites),
+        "out_file": os.fspath(out_file),
+        "plot_dir": _path(plot_dir),
+        "no_plots": bool(no_plots),
+        "samples_csv": _path(samples_csv),
+        "output_dir": _path(output_dir),
+        "title": title,
+    }
+    return _ask("limits", request)
+
+
+def rigidity(
+    flat: PathLike,
+    deformed: PathLike,
+    *,
+    radial: Optional[int] = None,
+    align: str = "root",
+    tolerance: float = 2.0,
+    segment_tolerance: float = 10.0,
+    plot: Optional[PathLike] = None,
+) -> Answer:
+    """The rigid-segment / hinge-joint check of ``raygait rigidity``: the
+    radial(s) digitized ``flat`` and ``deformed`` (joint tables, mm) are
+    registered (``align`` = ``"root"`` or ``"yaw"``), the model's joints
+    fitted to the deformed scan, and a radial passes when the largest
+    model-CT difference is under ``tolerance`` percent of its length;
+    ``segment_tolerance`` (percent of a segment's rest length) names the
+    segments that stretch or leave their hinge plane. ``plot`` draws each
+    radial's side view to BASE.svg/.png. ``to_dict()`` equals
+    ``raygait rigidity ... --json``.
+    """
+    request = {
+        "flat": os.fspath(flat),
+        "deformed": os.fspath(deformed),
+        "radial": None if radial is None else int(radial),
+        "align": align,
+        "tolerance": float(tolerance),
+        "segment_tolerance": float(segment_tolerance),
+        "plot": _path(plot),
+    }
+    return _ask("rigidity", request)
+
+
+def irjp(
+    skeleton: PathLike,
+    *,
+    out_file: PathLike,
+    alpha_deg: float = 0.0,
+    spacing: float = 1.0,
+    pivot: Optional[Tuple[float, float]] = None,
+    slide: Sequence[Tuple[int, int, float]] = (),
+    min_segment_fraction: float = 0.1,
+    max_rest_z: Optional[float] = None,
+    allow_crossing_radials: bool = False,
+) -> Answer:
+    """A skeleton's inter-radial joint pattern changed, as ``raygait irjp``
+    changes it, and the new joint table written to ``out_file``: the joint
+    lines rotated by ``alpha_deg`` (degrees) and their spacing scaled by
+    ``spacing`` about ``pivot`` (u, v; default mean root x, mid-chord),
+    then each ``(radial, joint, mm)`` of ``slide`` moved along its radial.
+    ``skeleton`` is the joint table's path (the new file keeps its header
+    lines, which a :class:`Skeleton` in memory does not hold).
+    ``to_dict()`` equals ``raygait irjp ... --json``.
+    """
+    request = {
+        "skeleton": os.fspath(skeleton),
+        "max_rest_z": None if max_rest_z is None else float(max_rest_z),
+        "allow_crossing_radials": bool(allow_crossing_radials),
+        "alpha": float(alpha_deg),
+        "spacing": float(spacing),
+        "pivot": None if pivot is None else [float(pivot[0]), float(pivot[1])],
+        "slide": [[int(r), int(j), float(mm)] for r, j, mm in slide],
+        "min_segment_fraction": float(min_segment_fraction),
+        "out_file": os.fspath(out_file),
+    }
+    return _ask("irjp", request)
 
 
 def __dir__():

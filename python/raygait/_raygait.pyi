@@ -226,5 +226,10 @@ def answer(
     skeleton: Optional[Skeleton] = None,
     regions: Optional[Regions] = None,
     track: Optional[Track] = None,
-) -> Tuple[str, List[str]]: ...
-def request_defaults(kind: str) -> str: ...
+) -> Tuple[str, List[str]]:
+    """Answers the request of ``kind`` (``simulate``, ``hydro``, ``limits``,
+    ``rigidity``, ``irjp``) given as JSON: the answer's JSON (the command's
+    ``--json``) and the run's notes. Called by :func:`raygait.hydro`,
+    :func:`raygait.limits`, :func:`raygait.rigidity` and :func:`raygait.irjp`."""
+def request_defaults(kind: str) -> str:
+    """The default request of ``kind`` as JSON (the signatures' defaults)."""

@@ -11,6 +11,9 @@ use crate::lib;
 use crate::track::Track;
 use pyo3::prelude::*;
 use raygait::request::hydro::HydroRequest;
+use raygait::request::irjp::IrjpRequest;
+use raygait::request::limits::LimitsRequest;
+use raygait::request::rigidity::RigidityRequest;
 use raygait::request::simulate::SimulateRequest;
 use raygait::request::{self, Place, Request};
 
@@ -70,6 +73,9 @@ fn answer(
     lib(py.detach(move || match kind.as_str() {
         SimulateRequest::KIND => ask::<SimulateRequest>(&request, held),
         HydroRequest::KIND => ask::<HydroRequest>(&request, held),
+        LimitsRequest::KIND => ask::<LimitsRequest>(&request, held),
+        RigidityRequest::KIND => ask::<RigidityRequest>(&request, held),
+        IrjpRequest::KIND => ask::<IrjpRequest>(&request, held),
         other => Err(unknown_kind(other)),
     }))
 }
@@ -82,6 +88,9 @@ fn request_defaults(kind: &str) -> PyResult<String> {
     lib(match kind {
         SimulateRequest::KIND => defaults::<SimulateRequest>(),
         HydroRequest::KIND => defaults::<HydroRequest>(),
+        LimitsRequest::KIND => defaults::<LimitsRequest>(),
+        RigidityRequest::KIND => defaults::<RigidityRequest>(),
+        IrjpRequest::KIND => defaults::<IrjpRequest>(),
         other => Err(unknown_kind(other)),
     })
 }
