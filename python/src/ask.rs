@@ -12,7 +12,10 @@ use crate::track::Track;
 use pyo3::prelude::*;
 use raygait::request::fit::FitRequest;
 use raygait::request::hydro::HydroRequest;
+use raygait::request::irjp::IrjpRequest;
+use raygait::request::limits::LimitsRequest;
 use raygait::request::maxamp::MaxampRequest;
+use raygait::request::rigidity::RigidityRequest;
 use raygait::request::simulate::SimulateRequest;
 use raygait::request::{self, Place, Request};
 
@@ -74,6 +77,9 @@ fn answer(
         HydroRequest::KIND => ask::<HydroRequest>(&request, held),
         FitRequest::KIND => ask::<FitRequest>(&request, held),
         MaxampRequest::KIND => ask::<MaxampRequest>(&request, held),
+        LimitsRequest::KIND => ask::<LimitsRequest>(&request, held),
+        RigidityRequest::KIND => ask::<RigidityRequest>(&request, held),
+        IrjpRequest::KIND => ask::<IrjpRequest>(&request, held),
         other => Err(unknown_kind(other)),
     }))
 }
@@ -88,6 +94,9 @@ fn request_defaults(kind: &str) -> PyResult<String> {
         HydroRequest::KIND => defaults::<HydroRequest>(),
         FitRequest::KIND => defaults::<FitRequest>(),
         MaxampRequest::KIND => defaults::<MaxampRequest>(),
+        LimitsRequest::KIND => defaults::<LimitsRequest>(),
+        RigidityRequest::KIND => defaults::<RigidityRequest>(),
+        IrjpRequest::KIND => defaults::<IrjpRequest>(),
         other => Err(unknown_kind(other)),
     })
 }

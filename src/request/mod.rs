@@ -26,8 +26,13 @@ mod place;
 
 pub mod fit;
 pub mod hydro;
+pub mod irjp;
+pub mod limits;
 pub mod maxamp;
+pub mod rigidity;
 pub mod simulate;
+pub mod skeleton_synth;
+pub mod track_synth;
 
 pub use keys::{allowed_keys, from_json, from_toml, Unknown};
 pub use lists::{space_spec, Assign, Bound};
