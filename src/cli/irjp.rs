@@ -8,7 +8,7 @@ use raygait::geometry::irjp::{
     apply_pattern, default_pivot, length_change, slide_many, IrjpOptions, Pattern,
 };
 use raygait::io::write_atomic;
-use raygait::request::Fin;
+use raygait::request::{parse_pair, Fin};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -37,19 +37,6 @@ pub struct IrjpArgs {
     /// The joint table CSV to write.
     #[arg(long, alias = "out", value_name = "FILE")]
     out_file: PathBuf,
-}
-
-/// Parses `u,v`.
-pub fn parse_pair(s: &str) -> Result<[f64; 2], String> {
-    let bad = || format!("`{s}`: expected two numbers u,v, e.g. 0.14,0.5");
-    let (a, b) = s.split_once(',').ok_or_else(bad)?;
-    let a: f64 = a.trim().parse().map_err(|_| bad())?;
-    let b: f64 = b.trim().parse().map_err(|_| bad())?;
-    if a.is_finite() && b.is_finite() {
-        Ok([a, b])
-    } else {
-        Err(bad())
-    }
 }
 
 fn parse_slide(s: &str) -> Result<(usize, usize, f64), String> {

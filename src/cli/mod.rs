@@ -71,9 +71,29 @@ pub fn answer_strict<R: raygait::request::Request>(
     json: bool,
     strict: bool,
 ) -> anyhow::Result<ExitCode> {
-    use raygait::request::Answer;
     let place = raygait::request::Place::cwd();
     let outcome = raygait::request::answer(request, &place, &raygait::solvers::progress::quiet)?;
+    print_outcome(outcome, json, strict)
+}
+
+/// [`answer`], with a progress bar counting `unit`s while it works.
+pub fn answer_counting<R: raygait::request::Request>(
+    request: &R,
+    json: bool,
+    unit: &'static str,
+) -> anyhow::Result<ExitCode> {
+    let place = raygait::request::Place::cwd();
+    let outcome = progress::with_bar(unit, |p| raygait::request::answer(request, &place, p))?;
+    print_outcome(outcome, json, false)
+}
+
+/// An answer's notes on stderr, then the answer on stdout; exit code 3
+/// with `strict` unless it succeeded.
+fn print_outcome<A: raygait::request::Answer>(
+    outcome: raygait::request::Outcome<A>,
+    json: bool,
+    strict: bool,
+) -> anyhow::Result<ExitCode> {
     print_lines(outcome.notes);
     if json {
         println!("{}", raygait::request::to_json(&outcome.answer)?);

@@ -16,10 +16,22 @@ use crate::model::skeleton::Skeleton;
 use crate::plot::kit::{
     de, draw_lines, fill_quads, flip, headed, legend, link_quads, margin_line, one_scale, planform,
     radial_lines, tick_label, viridis, xy_chart, Chart, ColorBar, Figure, PlanformLayout, FONT,
-    NORMAL,
+    HEADING_H, NORMAL,
 };
 use plotters::coord::Shift;
 use plotters::prelude::*;
+
+/// A figure size (px) for `panels` planforms of `skel` side by side plus
+/// `extra` px (a colour bar): 600 px of planform height, tall enough that
+/// the text beside the fin is legible at 100% zoom, under a heading.
+pub fn planform_size(skel: &Skeleton, panels: u32, extra: u32) -> (u32, u32) {
+    let plot_h = 600.0;
+    let w = plot_h * (skel.span() * 1.04) / (skel.chord() * 1.06) + 75.0;
+    (
+        (w.max(360.0) as u32) * panels + extra,
+        plot_h as u32 + 85 + HEADING_H,
+    )
+}
 
 /// A colour on a diverging blue-white-red scale, t in [-1, 1].
 fn diverging(t: f64) -> RGBColor {

@@ -23,11 +23,13 @@ mod keys;
 mod pieces;
 mod place;
 
+pub mod global;
 pub mod hydro;
+pub mod sensitivity;
 pub mod simulate;
 
 pub use keys::{allowed_keys, from_json, from_toml, Unknown};
-pub use pieces::{Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report};
+pub use pieces::{parse_pair, Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report};
 pub use place::Place;
 
 use crate::error::Result;

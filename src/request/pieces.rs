@@ -340,6 +340,38 @@ impl PathOrFlag {
     }
 }
 
+impl GaitSpec {
+    /// This gait with each input it leaves out taken from `fallback` (a
+    /// gait file or table is kept as it is, so a gait given twice is still
+    /// refused).
+    pub fn or(&self, fallback: GaitDeg) -> GaitSpec {
+        if self.gait.is_some() {
+            return self.clone();
+        }
+        GaitSpec {
+            gait: None,
+            theta_max: self.theta_max.or(Some(fallback.theta_max_deg)),
+            nc: self.nc.or(Some(fallback.nc)),
+            ns: self.ns.or(Some(fallback.ns)),
+            delta: self.delta.or(Some(fallback.delta_deg)),
+            phase: self.phase.or(Some(fallback.phase)),
+        }
+    }
+}
+
+/// Parses `u,v`: two finite numbers (a pivot).
+pub fn parse_pair(s: &str) -> std::result::Result<[f64; 2], String> {
+    let bad = || format!("`{s}`: expected two numbers u,v, e.g. 0.14,0.5");
+    let (a, b) = s.split_once(',').ok_or_else(bad)?;
+    let a: f64 = a.trim().parse().map_err(|_| bad())?;
+    let b: f64 = b.trim().parse().map_err(|_| bad())?;
+    if a.is_finite() && b.is_finite() {
+        Ok([a, b])
+    } else {
+        Err(bad())
+    }
+}
+
 /// Refuses a non-finite `value` of setting `item`.
 pub(crate) fn finite(item: &str, value: f64) -> Result<()> {
     if value.is_finite() {

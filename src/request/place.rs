@@ -65,6 +65,12 @@ impl Place {
         }
     }
 
+    /// Whether a skeleton is in memory (it stands in for any skeleton the
+    /// request names).
+    pub fn holds_skeleton(&self) -> bool {
+        self.skeleton.is_some()
+    }
+
     /// The request's region set: the one in memory, or its file read, or
     /// none when neither is given.
     pub fn regions(&self, limits: &LimitsSpec) -> Result<Option<RegionSet>> {

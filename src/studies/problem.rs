@@ -18,6 +18,8 @@ use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
 use crate::model::regions::{Limits, RegionSet};
 use crate::model::track::DlcConfig;
+use crate::request::global::{MorrisRequest, SobolRequest};
+use crate::request::sensitivity::LocalRequest;
 use crate::request::{
     self, hydro::HydroRequest, simulate::SimulateRequest, Answer, Place, Request,
 };
@@ -37,6 +39,15 @@ pub enum Problem {
     /// The thrust and power of one gait (read by [`crate::request::from_toml`]).
     #[serde(skip)]
     Hydro(HydroRequest),
+    /// Local IRJP sensitivity (read by [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Sensitivity(LocalRequest),
+    /// Sobol indices over gait and IRJP factors (read by [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Sobol(SobolRequest),
+    /// Morris effects over gait and IRJP factors (read by [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Morris(MorrisRequest),
     /// Every skeleton under every species' inputs (see [`crate::studies::swap`]).
     Swap(crate::studies::swap::SwapProblem),
     /// Tensile records to regional failure limits.
@@ -47,10 +58,6 @@ pub enum Problem {
     Envelope(EnvelopeSetup),
     /// The paper's planform perturbation (`studies::TransplantProblem`).
     Transplant(crate::studies::transplant::TransplantProblem),
-    /// Sobol indices over gait and IRJP factors (`studies::SobolProblem`).
-    Sobol(crate::studies::experiments::SobolProblem),
-    /// Morris effects over gait and IRJP factors (`studies::MorrisProblem`).
-    Morris(crate::studies::experiments::MorrisProblem),
     /// Gait inputs fitted to a tracked fin edge.
     Fit(Box<FitProblem>),
     /// The paper's findings, each under its criterion (`studies::findings`).
@@ -209,6 +216,9 @@ pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
     let problem = match kind.as_deref() {
         Some(SimulateRequest::KIND) => Problem::Simulate(request::from_toml(text, file)?),
         Some(HydroRequest::KIND) => Problem::Hydro(request::from_toml(text, file)?),
+        Some(LocalRequest::KIND) => Problem::Sensitivity(request::from_toml(text, file)?),
+        Some(SobolRequest::KIND) => Problem::Sobol(request::from_toml(text, file)?),
+        Some(MorrisRequest::KIND) => Problem::Morris(request::from_toml(text, file)?),
         _ => toml::from_str(text).map_err(|e| toml_error(text, file, &e))?,
     };
     Ok(LoadedProblem {
@@ -237,15 +247,16 @@ pub fn run_problem(lp: &LoadedProblem) -> Result<Vec<String>> {
 /// a coverage study and the cells of an envelope.
 pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<Vec<String>> {
     match &lp.problem {
-        Problem::Simulate(r) => run_request(lp, r),
-        Problem::Hydro(r) => run_request(lp, r),
+        Problem::Simulate(r) => run_request(lp, r, progress),
+        Problem::Hydro(r) => run_request(lp, r, progress),
+        Problem::Sensitivity(r) => run_request(lp, r, progress),
+        Problem::Sobol(r) => run_request(lp, r, progress),
+        Problem::Morris(r) => run_request(lp, r, progress),
         Problem::Swap(p) => crate::studies::swap::run_swap(&lp.file, p),
         Problem::Limits(p) => run_limits(lp, p),
         Problem::Maxamp(p) => run_maxamp(lp, p),
         Problem::Envelope(p) => run_envelope(lp, p, progress),
         Problem::Transplant(p) => run_transplant(lp, p),
-        Problem::Sobol(p) => run_sobol(lp, p, progress),
-        Problem::Morris(p) => run_morris(lp, p, progress),
         Problem::Fit(p) => run_fit(lp, p),
         Problem::Findings(p) => crate::studies::findings::run_findings(&lp.file, p).map(|(_, l)| l),
         Problem::Calibrate(p) => crate::studies::calibrate::run_calibrate(&lp.file, p, progress),
@@ -262,6 +273,9 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
     match &lp.problem {
         Problem::Simulate(r) => request_json(lp, r),
         Problem::Hydro(r) => request_json(lp, r),
+        Problem::Sensitivity(r) => request_json(lp, r),
+        Problem::Sobol(r) => request_json(lp, r),
+        Problem::Morris(r) => request_json(lp, r),
         Problem::Findings(p) => {
             let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
             Ok((crate::studies::experiments::json(&report)?, Vec::new()))
@@ -271,7 +285,7 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
             None,
             InputError::other(
                 None,
-                "`run --json` prints the report of the request kinds (simulate, hydro) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
+                "`run --json` prints the report of the request kinds (simulate, hydro, sensitivity, sobol, morris) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
             ),
         )),
     }
@@ -350,7 +364,7 @@ fn run_transplant(
     let target = lp.file.existing("target", &p.target)?;
     let regions = lp.file.existing("regions", &p.regions)?;
     let dir = lp.file.output_dir(&p.output_dir);
-    let oracle = crate::studies::experiments::default_oracle(&p.part1.into(), p.steps);
+    let oracle = crate::request::sensitivity::default_oracle(&p.part1.into(), p.steps);
     let (_, lines) = crate::studies::transplant::run_transplant(
         p,
         &lp.file.path,
@@ -358,122 +372,6 @@ fn run_transplant(
         oracle.as_ref(),
         &dir,
     )?;
-    Ok(lines)
-}
-
-fn global_spec(
-    lp: &LoadedProblem,
-    k: &GlobalKeys<'_>,
-) -> Result<crate::analysis::sensitivity::FinSpec> {
-    let skel = match k.skeleton {
-        Some(s) => Some(lp.file.existing("skeleton", s)?),
-        None => None,
-    };
-    let base = crate::studies::experiments::global_base(skel.as_deref(), k.preset.as_deref())?;
-    let regions = match k.regions {
-        Some(r) => Some((
-            crate::model::regions::RegionSet::read(&lp.file.existing("regions", r)?)?,
-            k.level,
-        )),
-        None => None,
-    };
-    Ok(crate::analysis::sensitivity::FinSpec {
-        base,
-        gait: k.gait.into(),
-        output: k.output,
-        regions,
-        samples: k.steps,
-        pivot: k.pivot,
-    })
-}
-
-/// The keys a Sobol or Morris problem shares.
-struct GlobalKeys<'a> {
-    title: &'a str,
-    skeleton: &'a Option<PathBuf>,
-    preset: &'a Option<String>,
-    regions: &'a Option<PathBuf>,
-    level: f64,
-    output: crate::analysis::sensitivity::Output,
-    gait: GaitDeg,
-    ranges: &'a str,
-    steps: usize,
-    pivot: Option<[f64; 2]>,
-    output_dir: &'a Option<PathBuf>,
-}
-
-/// The [`GlobalKeys`] of a Sobol or Morris problem, which name them alike.
-macro_rules! global_keys {
-    ($p:expr) => {
-        GlobalKeys {
-            title: &$p.title,
-            skeleton: &$p.skeleton,
-            preset: &$p.preset,
-            regions: &$p.regions,
-            level: $p.level,
-            output: $p.output,
-            gait: $p.gait,
-            ranges: &$p.ranges,
-            steps: $p.steps,
-            pivot: $p.pivot,
-            output_dir: &$p.output_dir,
-        }
-    };
-}
-fn run_sobol(
-    lp: &LoadedProblem,
-    p: &crate::studies::experiments::SobolProblem,
-    progress: OnProgress<'_>,
-) -> Result<Vec<String>> {
-    let settings = crate::analysis::sensitivity::sobol::SobolSettings {
-        samples: p.samples,
-        bootstrap: p.bootstrap,
-        confidence: p.confidence,
-        seed: p.seed,
-    };
-    run_global(lp, global_keys!(p), |spec, factors, oracle, dir| {
-        crate::studies::experiments::run_sobol(spec, factors, &settings, oracle, dir, progress)
-            .map(|(_, lines)| lines)
-    })
-}
-
-fn run_morris(
-    lp: &LoadedProblem,
-    p: &crate::studies::experiments::MorrisProblem,
-    progress: OnProgress<'_>,
-) -> Result<Vec<String>> {
-    let settings = crate::analysis::sensitivity::sobol::MorrisSettings {
-        trajectories: p.trajectories,
-        levels: p.levels,
-        seed: p.seed,
-    };
-    run_global(lp, global_keys!(p), |spec, factors, oracle, dir| {
-        crate::studies::experiments::run_morris(spec, factors, &settings, oracle, dir, progress)
-            .map(|(_, lines)| lines)
-    })
-}
-
-/// A global study (Sobol or Morris) of the problem keys `k`: the fin spec,
-/// factors, oracle and output folder built once, then `run`, with the
-/// problem's title first in the report.
-fn run_global(
-    lp: &LoadedProblem,
-    k: GlobalKeys<'_>,
-    run: impl FnOnce(
-        crate::analysis::sensitivity::FinSpec,
-        &[crate::analysis::sensitivity::sobol::Factor],
-        &dyn crate::analysis::amplitude::AmplitudeOracle,
-        &Path,
-    ) -> Result<Vec<String>>,
-) -> Result<Vec<String>> {
-    let spec = global_spec(lp, &k)?;
-    let factors = crate::analysis::sensitivity::sobol::parse_ranges(k.ranges)?;
-    let dir = lp.file.output_dir(k.output_dir);
-    let oracle = crate::studies::experiments::default_oracle(&spec.gait, spec.samples);
-    let mut lines = run(spec, &factors, oracle.as_ref(), &dir)?;
-    if !k.title.is_empty() {
-        lines.insert(0, k.title.to_string());
-    }
     Ok(lines)
 }
 
@@ -665,8 +563,12 @@ fn run_envelope(
 /// A request kind of problem: its notes, the problem's title, the
 /// answer's summary and the `wrote` lines, in the order the command line
 /// prints them.
-fn run_request<R: Request>(lp: &LoadedProblem, r: &R) -> Result<Vec<String>> {
-    let outcome = request::answer(r, &Place::problem(&lp.file.path), &quiet)?;
+fn run_request<R: Request>(
+    lp: &LoadedProblem,
+    r: &R,
+    progress: OnProgress<'_>,
+) -> Result<Vec<String>> {
+    let outcome = request::answer(r, &Place::problem(&lp.file.path), progress)?;
     let (wrote, mut lines): (Vec<String>, Vec<String>) = outcome
         .notes
         .into_iter()

@@ -19,8 +19,9 @@ use crate::model::regions::{Limits, RegionSet, Verdict};
 use crate::model::skeleton::Skeleton;
 use crate::plot::kit::region_outline;
 use crate::plot::save;
-use crate::plot::studies::{Curve, LinePlot, StrainMapFigure, StrainPanel};
-use crate::studies::experiments::{default_steps, json, planform_size, preset};
+use crate::plot::studies::{planform_size, Curve, LinePlot, StrainMapFigure, StrainPanel};
+use crate::studies::experiments::{default_steps, json};
+use crate::synth::skeleton::SynthParams;
 use plotters::style::RGBColor;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -56,7 +57,7 @@ pub struct SweepSpec {
     /// How alpha changes the skeleton.
     pub method: SweepMethod,
     /// Generator preset of the source (`atlantic`, `cownose` or their
-    /// `reconstructed_` forms, see `experiments::preset`), for
+    /// `reconstructed_` forms, see `SynthParams::named`), for
     /// `method = "generator"`.
     #[serde(default)]
     pub preset: Option<String>,
@@ -336,7 +337,8 @@ pub fn run_transplant(
         for &a in &sw.alpha_deg {
             let built: Result<Skeleton> = match sw.method {
                 SweepMethod::Generator => {
-                    let mut params = preset(sw.preset.as_deref().unwrap_or("atlantic"))?;
+                    let mut params =
+                        SynthParams::named(sw.preset.as_deref().unwrap_or("atlantic"))?;
                     params.irjp_alpha_deg = a;
                     crate::synth::skeleton::generate(&params)
                         .and_then(|s| transplant(&s, &target, &settings, &label))

@@ -149,6 +149,17 @@ impl SynthParams {
         }
     }
 
+    /// [`SynthParams::preset`], refusing an unknown name with the names
+    /// there are.
+    pub fn named(name: &str) -> Result<Self> {
+        Self::preset(name).ok_or_else(|| {
+            Error::setting(
+                "preset",
+                format!("`{name}` is not a preset: use `atlantic` or `cownose` (the first-wave skeletons), or `reconstructed_atlantic` or `reconstructed_cownose` (the shipped ones)"),
+            )
+        })
+    }
+
     fn check(&self) -> Result<()> {
         let pos = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {

@@ -313,11 +313,14 @@ fn joint_velocity(
 }
 
 /// What the per-joint gradient map differentiates.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum MapObjective {
     /// The largest peak strain over all links (decides feasibility under a
     /// uniform limit; only the joints that move the worst link show).
+    #[default]
     Max,
     /// The link-area-weighted mean peak strain (every joint shows).
     Mean,
@@ -351,7 +354,7 @@ impl LocalSettings {
             pivot: None,
             fd_step_alpha: 1e-5,
             fd_step_spacing: 1e-5,
-            objective: MapObjective::Max,
+            objective: MapObjective::default(),
             irjp: IrjpOptions::default(),
         }
     }

@@ -62,10 +62,13 @@ use serde::Serialize;
 use std::path::PathBuf;
 
 /// The single output a [`FinModel`] returns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Output {
     /// Largest peak strain over the fin (fraction).
+    #[default]
     #[serde(alias = "peak-strain")]
     #[value(alias = "peak_strain")]
     PeakStrain,

@@ -106,6 +106,29 @@ impl Default for SobolSettings {
     }
 }
 
+impl SobolSettings {
+    /// Refuses too few (or too many) samples or resamples and a
+    /// confidence outside (0, 1).
+    pub fn validate(&self) -> Result<()> {
+        if self.bootstrap < 10 {
+            return Err(Error::setting("bootstrap", "at least 10 resamples"));
+        }
+        limits::check_count("bootstrap", self.bootstrap, limits::MAX_SAMPLES)?;
+        if !(self.confidence > 0.0 && self.confidence < 1.0) {
+            return Err(Error::setting("confidence", "must lie in (0, 1)"));
+        }
+        check_samples(self.samples)
+    }
+}
+
+/// Refuses fewer than 2 base samples, or more than the limit.
+fn check_samples(n: usize) -> Result<()> {
+    if n < 2 {
+        return Err(Error::setting("samples", "at least 2 base samples"));
+    }
+    limits::check_count("samples", n, limits::MAX_SAMPLES)
+}
+
 /// First-order and total index of one factor, with intervals.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SobolIndex {
@@ -166,10 +189,7 @@ pub fn saltelli_design(k: usize, n: usize) -> Result<Design> {
             format!("{k} factors: between 1 and {max_k} are supported"),
         ));
     }
-    if n < 2 {
-        return Err(Error::setting("samples", "at least 2 base samples"));
-    }
-    limits::check_count("samples", n, limits::MAX_SAMPLES)?;
+    check_samples(n)?;
     let (mut a, mut b) = (Vec::with_capacity(n), Vec::with_capacity(n));
     for p in Sobol::<f64>::new(2 * k, &params).skip(1).take(n) {
         a.push(p[..k].to_vec());
@@ -305,13 +325,7 @@ pub fn sobol_indices<F>(
 where
     F: Fn(&[f64]) -> Result<f64> + Sync,
 {
-    if settings.bootstrap < 10 {
-        return Err(Error::setting("bootstrap", "at least 10 resamples"));
-    }
-    limits::check_count("bootstrap", settings.bootstrap, limits::MAX_SAMPLES)?;
-    if !(settings.confidence > 0.0 && settings.confidence < 1.0) {
-        return Err(Error::setting("confidence", "must lie in (0, 1)"));
-    }
+    settings.validate()?;
     let k = factors.len();
     let n = settings.samples;
     let (a, b) = saltelli_design(k, n)?;
@@ -426,6 +440,21 @@ impl Default for MorrisSettings {
     }
 }
 
+impl MorrisSettings {
+    /// Refuses fewer than 2 (or too many) trajectories and an odd or too
+    /// small number of levels.
+    pub fn validate(&self) -> Result<()> {
+        if self.trajectories < 2 {
+            return Err(Error::setting("trajectories", "at least 2"));
+        }
+        limits::check_count("trajectories", self.trajectories, limits::MAX_SAMPLES)?;
+        if self.levels < 2 || self.levels % 2 == 1 {
+            return Err(Error::setting("levels", "an even number >= 2"));
+        }
+        Ok(())
+    }
+}
+
 /// Morris measures of one factor (output units per unit of its range).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MorrisEffect {
@@ -478,14 +507,8 @@ pub fn morris<F>(
 where
     F: Fn(&[f64]) -> Result<f64> + Sync,
 {
+    settings.validate()?;
     let (r, p, k) = (settings.trajectories, settings.levels, factors.len());
-    if r < 2 {
-        return Err(Error::setting("trajectories", "at least 2"));
-    }
-    limits::check_count("trajectories", r, limits::MAX_SAMPLES)?;
-    if p < 2 || p % 2 == 1 {
-        return Err(Error::setting("levels", "an even number >= 2"));
-    }
     if k == 0 {
         return Err(Error::setting("factors", "at least one factor"));
     }
