@@ -50,9 +50,12 @@ __all__ = [
     "fit",
     "hydro",
     "maxamp",
+    "morris",
     "read_deeplabcut",
     "read_track",
+    "sensitivity_local",
     "simulate",
+    "sobol",
     "track_dataframe",
     "verdict",
 ]
@@ -361,6 +364,161 @@ def hydro(
         "gradient": bool(gradient),
     }
     return _ask("hydro", request, skel)
+
+
+def _table1_gait_keys(gait, theta_max_deg, nc, ns, delta_deg, phase) -> dict:
+    """The gait keys of a sensitivity study: ``gait`` (a :class:`Gait`, a
+    mapping of the gait keys or a gait file) or the inputs given; what is
+    left out is the cownose ray's Table 1 gait, as on the command line."""
+    keys = {} if gait is None else _gait_keys(gait)
+    for key, value in (("theta_max", theta_max_deg), ("nc", nc), ("ns", ns),
+                       ("delta", delta_deg), ("phase", phase)):
+        if value is not None:
+            keys[key] = float(value)
+    return keys
+
+
+def _study_keys(level: float, steps: int, pivot, out, title) -> dict:
+    """The keys every sensitivity study takes besides its gait."""
+    return {
+        "level": float(level),
+        "steps": int(steps),
+        "pivot": None if pivot is None else [float(pivot[0]), float(pivot[1])],
+        "out": None if out is None else os.fspath(out),
+        "title": title,
+    }
+
+
+def _range_text(ranges: Union[str, Mapping[str, Tuple[float, float]]]) -> str:
+    """``--range`` text from itself or a mapping of factor name to (lo, hi)."""
+    if isinstance(ranges, str):
+        return ranges
+    return ",".join(f"{name}={float(lo)!r}:{float(hi)!r}" for name, (lo, hi) in ranges.items())
+
+
+def sensitivity_local(
+    skel: Skeleton,
+    gait: Union[Gait, Mapping[str, float], PathLike, None] = None,
+    regions: Optional[Regions] = None,
+    *,
+    theta_max_deg: Optional[float] = None,
+    nc: Optional[float] = None,
+    ns: Optional[float] = None,
+    delta_deg: Optional[float] = None,
+    phase: Optional[float] = None,
+    level: float = 0.0,
+    steps: int = 100,
+    pivot: Optional[Tuple[float, float]] = None,
+    objective: str = "max",
+    out: Optional[PathLike] = None,
+    title: Optional[str] = None,
+) -> Answer:
+    """Local IRJP sensitivity, as ``raygait sensitivity local`` computes it:
+    the derivatives of peak strain, the mid-span trailing edge and (with
+    ``regions``, at ``level`` k) the exceed-area fraction and the largest
+    feasible amplitude with respect to the joint-line angle and spacing,
+    and the per-joint gradient map (``objective`` ``max`` or ``mean``).
+    The gait is ``gait`` (a :class:`Gait`, a mapping of the gait keys or a
+    gait file) or the inputs given; what is left out is the cownose ray's
+    Table 1 gait. ``pivot`` is the pattern's (u, v); ``out`` a folder for
+    local.json, joint_map.csv and joint_map.svg/png. ``to_dict()`` equals
+    ``raygait sensitivity local ... --json``.
+    """
+    request = {
+        **_table1_gait_keys(gait, theta_max_deg, nc, ns, delta_deg, phase),
+        **_study_keys(level, steps, pivot, out, title),
+        "objective": objective,
+    }
+    return _ask("sensitivity", request, skel, regions)
+
+
+def sobol(
+    skel: Optional[Skeleton] = None,
+    gait: Union[Gait, Mapping[str, float], PathLike, None] = None,
+    regions: Optional[Regions] = None,
+    *,
+    range: Union[str, Mapping[str, Tuple[float, float]]],
+    preset: Optional[str] = None,
+    output: str = "peak_strain",
+    theta_max_deg: Optional[float] = None,
+    nc: Optional[float] = None,
+    ns: Optional[float] = None,
+    delta_deg: Optional[float] = None,
+    phase: Optional[float] = None,
+    level: float = 0.0,
+    steps: int = 100,
+    pivot: Optional[Tuple[float, float]] = None,
+    samples: int = 1024,
+    bootstrap: int = 1000,
+    confidence: float = 0.95,
+    seed: int = 1,
+    out: Optional[PathLike] = None,
+    title: Optional[str] = None,
+) -> Answer:
+    """Sobol first-order and total indices, with bootstrap intervals, of
+    one ``output`` (``peak_strain``, ``edge_displacement``, or with
+    ``regions`` ``exceed_area`` and ``amplitude``) over the factors of
+    ``range``: ``"theta_max=1:2,alpha=-10:10"`` or
+    ``{"theta_max": (1, 2), "alpha": (-10, 10)}`` (angles in degrees). The fin is ``skel`` (``alpha`` and ``spacing`` move its
+    joints) or a generator ``preset`` (regenerated at every point); the
+    base gait is as in :func:`sensitivity_local`. ``out`` is a folder for
+    sobol.json, sobol.csv and sobol.svg/png. ``to_dict()`` equals
+    ``raygait sensitivity sobol ... --json``.
+    """
+    request = {
+        "preset": preset,
+        "range": _range_text(range),
+        "output": output,
+        **_table1_gait_keys(gait, theta_max_deg, nc, ns, delta_deg, phase),
+        **_study_keys(level, steps, pivot, out, title),
+        "samples": int(samples),
+        "bootstrap": int(bootstrap),
+        "confidence": float(confidence),
+        "seed": int(seed),
+    }
+    return _ask("sobol", request, skel, regions)
+
+
+def morris(
+    skel: Optional[Skeleton] = None,
+    gait: Union[Gait, Mapping[str, float], PathLike, None] = None,
+    regions: Optional[Regions] = None,
+    *,
+    range: Union[str, Mapping[str, Tuple[float, float]]],
+    preset: Optional[str] = None,
+    output: str = "peak_strain",
+    theta_max_deg: Optional[float] = None,
+    nc: Optional[float] = None,
+    ns: Optional[float] = None,
+    delta_deg: Optional[float] = None,
+    phase: Optional[float] = None,
+    level: float = 0.0,
+    steps: int = 100,
+    pivot: Optional[Tuple[float, float]] = None,
+    trajectories: int = 20,
+    levels: int = 4,
+    seed: int = 1,
+    out: Optional[PathLike] = None,
+    title: Optional[str] = None,
+) -> Answer:
+    """Morris elementary effects (mu*, mu, sigma, per factor range) of one
+    ``output`` over the factors of ``range``, from ``trajectories``
+    one-at-a-time paths on a grid of ``levels`` (even) levels; the fin,
+    the gait and ``range`` as in :func:`sobol`. ``out`` is a folder for
+    morris.json, morris.csv and morris.svg/png. ``to_dict()`` equals
+    ``raygait sensitivity morris ... --json``.
+    """
+    request = {
+        "preset": preset,
+        "range": _range_text(range),
+        "output": output,
+        **_table1_gait_keys(gait, theta_max_deg, nc, ns, delta_deg, phase),
+        **_study_keys(level, steps, pivot, out, title),
+        "trajectories": int(trajectories),
+        "levels": int(levels),
+        "seed": int(seed),
+    }
+    return _ask("morris", request, skel, regions)
 
 
 def __dir__():

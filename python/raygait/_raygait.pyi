@@ -226,5 +226,11 @@ def answer(
     skeleton: Optional[Skeleton] = None,
     regions: Optional[Regions] = None,
     track: Optional[Track] = None,
-) -> Tuple[str, List[str]]: ...
-def request_defaults(kind: str) -> str: ...
+) -> Tuple[str, List[str]]:
+    """Answers the request of ``kind`` (``simulate``, ``hydro``,
+    ``sensitivity``, ``sobol``, ``morris``) given as JSON: the answer's JSON
+    and the run's notes. Called by :func:`raygait.hydro`,
+    :func:`raygait.sensitivity_local`, :func:`raygait.sobol` and
+    :func:`raygait.morris`."""
+def request_defaults(kind: str) -> str:
+    """The default request of ``kind`` as JSON (the signatures' defaults)."""

@@ -10,7 +10,9 @@ use crate::fin::{Regions, Skeleton};
 use crate::lib;
 use crate::track::Track;
 use pyo3::prelude::*;
+use raygait::request::global::{MorrisRequest, SobolRequest};
 use raygait::request::hydro::HydroRequest;
+use raygait::request::sensitivity::LocalRequest;
 use raygait::request::simulate::SimulateRequest;
 use raygait::request::{self, Place, Request};
 
@@ -70,6 +72,9 @@ fn answer(
     lib(py.detach(move || match kind.as_str() {
         SimulateRequest::KIND => ask::<SimulateRequest>(&request, held),
         HydroRequest::KIND => ask::<HydroRequest>(&request, held),
+        LocalRequest::KIND => ask::<LocalRequest>(&request, held),
+        SobolRequest::KIND => ask::<SobolRequest>(&request, held),
+        MorrisRequest::KIND => ask::<MorrisRequest>(&request, held),
         other => Err(unknown_kind(other)),
     }))
 }
@@ -82,6 +87,9 @@ fn request_defaults(kind: &str) -> PyResult<String> {
     lib(match kind {
         SimulateRequest::KIND => defaults::<SimulateRequest>(),
         HydroRequest::KIND => defaults::<HydroRequest>(),
+        LocalRequest::KIND => defaults::<LocalRequest>(),
+        SobolRequest::KIND => defaults::<SobolRequest>(),
+        MorrisRequest::KIND => defaults::<MorrisRequest>(),
         other => Err(unknown_kind(other)),
     })
 }
