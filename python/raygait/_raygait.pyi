@@ -229,9 +229,12 @@ def answer(
     regions: Optional[Regions] = None,
     track: Optional[Track] = None,
 ) -> Tuple[str, List[str]]:
-    """Answers the request of ``kind`` (``simulate``, ``hydro``, ``limits``,
-    ``rigidity``, ``irjp``) given as JSON: the answer's JSON (the command's
+    """Answers the request of ``kind`` (``simulate``, ``hydro``, ``fit``,
+    ``maxamp``, ``limits``, ``rigidity``, ``irjp``, ``sensitivity``,
+    ``sobol``, ``morris``) given as JSON: the answer's JSON (the command's
     ``--json``) and the run's notes. Called by :func:`raygait.hydro`,
-    :func:`raygait.limits`, :func:`raygait.rigidity` and :func:`raygait.irjp`."""
+    :func:`raygait.limits`, :func:`raygait.rigidity`, :func:`raygait.irjp`,
+    :func:`raygait.sensitivity_local`, :func:`raygait.sobol` and
+    :func:`raygait.morris`."""
 def request_defaults(kind: str) -> str:
     """The default request of ``kind`` as JSON (the signatures' defaults)."""

@@ -11,11 +11,13 @@ use crate::lib;
 use crate::track::Track;
 use pyo3::prelude::*;
 use raygait::request::fit::FitRequest;
+use raygait::request::global::{MorrisRequest, SobolRequest};
 use raygait::request::hydro::HydroRequest;
 use raygait::request::irjp::IrjpRequest;
 use raygait::request::limits::LimitsRequest;
 use raygait::request::maxamp::MaxampRequest;
 use raygait::request::rigidity::RigidityRequest;
+use raygait::request::sensitivity::LocalRequest;
 use raygait::request::simulate::SimulateRequest;
 use raygait::request::{self, Place, Request};
 
@@ -80,6 +82,9 @@ fn answer(
         LimitsRequest::KIND => ask::<LimitsRequest>(&request, held),
         RigidityRequest::KIND => ask::<RigidityRequest>(&request, held),
         IrjpRequest::KIND => ask::<IrjpRequest>(&request, held),
+        LocalRequest::KIND => ask::<LocalRequest>(&request, held),
+        SobolRequest::KIND => ask::<SobolRequest>(&request, held),
+        MorrisRequest::KIND => ask::<MorrisRequest>(&request, held),
         other => Err(unknown_kind(other)),
     }))
 }
@@ -97,6 +102,9 @@ fn request_defaults(kind: &str) -> PyResult<String> {
         LimitsRequest::KIND => defaults::<LimitsRequest>(),
         RigidityRequest::KIND => defaults::<RigidityRequest>(),
         IrjpRequest::KIND => defaults::<IrjpRequest>(),
+        LocalRequest::KIND => defaults::<LocalRequest>(),
+        SobolRequest::KIND => defaults::<SobolRequest>(),
+        MorrisRequest::KIND => defaults::<MorrisRequest>(),
         other => Err(unknown_kind(other)),
     })
 }

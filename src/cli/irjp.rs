@@ -5,8 +5,6 @@ use clap::Args;
 use raygait::request::irjp::IrjpRequest;
 use std::process::ExitCode;
 
-pub use raygait::request::irjp::parse_pair;
-
 #[derive(Args)]
 pub struct IrjpArgs {
     #[command(flatten)]

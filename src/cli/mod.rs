@@ -76,6 +76,17 @@ pub fn answer_strict<R: raygait::request::Request>(
     show(outcome, json, strict)
 }
 
+/// [`answer`], with a progress bar counting `unit`s while it works.
+pub fn answer_counting<R: raygait::request::Request>(
+    request: &R,
+    json: bool,
+    unit: &'static str,
+) -> anyhow::Result<ExitCode> {
+    let place = raygait::request::Place::cwd();
+    let outcome = progress::with_bar(unit, |p| raygait::request::answer(request, &place, p))?;
+    show(outcome, json, false)
+}
+
 /// Prints a request's outcome: its notes on stderr, then its answer as
 /// JSON or as the human summary; exit code 3 with `strict` unless it
 /// succeeded.
@@ -123,14 +134,6 @@ pub fn normalized(path: &Path) -> PathBuf {
         out.push(".");
     }
     out
-}
-
-/// A warning on stderr when `gait` curls the margin of `skel` past 90 deg,
-/// where the fin folds over itself and the model's answer is not physical.
-pub fn warn_domain(skel: &raygait::Skeleton, gait: &raygait::Gait) {
-    if let Some(w) = gait.domain_warning(skel.max_segments()) {
-        eprintln!("warning: {w}");
-    }
 }
 
 /// "wrote PATH" on stderr, the path normalized.

@@ -3,7 +3,7 @@
 //! [`crate::geometry::irjp`]) and the new skeleton written.
 
 use super::pieces::out_file;
-use super::{Answer, Fin, Outcome, Place, Request, Unknown};
+use super::{parse_pair, Answer, Fin, Outcome, Place, Request, Unknown};
 use crate::error::Result;
 use crate::geometry::irjp::{
     apply_pattern, default_pivot, length_change, slide_many, IrjpOptions, Pattern,
@@ -60,19 +60,6 @@ impl Default for IrjpRequest {
             out_file: None,
             unknown: Unknown::default(),
         }
-    }
-}
-
-/// Parses `u,v`.
-pub fn parse_pair(s: &str) -> std::result::Result<[f64; 2], String> {
-    let bad = || format!("`{s}`: expected two numbers u,v, e.g. 0.14,0.5");
-    let (a, b) = s.split_once(',').ok_or_else(bad)?;
-    let a: f64 = a.trim().parse().map_err(|_| bad())?;
-    let b: f64 = b.trim().parse().map_err(|_| bad())?;
-    if a.is_finite() && b.is_finite() {
-        Ok([a, b])
-    } else {
-        Err(bad())
     }
 }
 

@@ -25,18 +25,22 @@ mod pieces;
 mod place;
 
 pub mod fit;
+pub mod global;
 pub mod hydro;
 pub mod irjp;
 pub mod limits;
 pub mod maxamp;
 pub mod rigidity;
+pub mod sensitivity;
 pub mod simulate;
 pub mod skeleton_synth;
 pub mod track_synth;
 
 pub use keys::{allowed_keys, from_json, from_toml, Unknown};
 pub use lists::{space_spec, Assign, Bound};
-pub use pieces::{DlcSpec, Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report};
+pub use pieces::{
+    parse_pair, DlcSpec, Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report,
+};
 pub use place::Place;
 
 use crate::error::Result;
