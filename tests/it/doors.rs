@@ -63,11 +63,11 @@ pub(crate) fn three_doors<R: Request>(dir: &Path, cli: &[&str], body: &str) -> s
     let problem = dir.join(format!("{}.toml", R::KIND));
     // The report folder inside the test's own folder: the library's door
     // runs in this process, whose working folder is the checkout.
-    let report = if allowed_keys::<R>().iter().any(|k| k == "out") {
-        "out = 'report'\n"
-    } else {
-        ""
-    };
+    let keys = allowed_keys::<R>();
+    let report = ["out", "output_dir"]
+        .into_iter()
+        .find(|k| keys.iter().any(|key| key == k))
+        .map_or_else(String::new, |k| format!("{k} = 'report'\n"));
     let text = format!("kind = \"{}\"\n{report}{body}", R::KIND);
     std::fs::write(&problem, text).expect("write");
     let (code, run, err) = raygait(&["run", problem.to_str().unwrap(), "--json"], Some(dir));

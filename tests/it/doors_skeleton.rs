@@ -57,11 +57,9 @@ fn limits_answers_alike_through_every_door() {
     assert_eq!(answer["comparisons"].as_array().map(Vec::len), Some(1));
     for species in ["cownose", "atlantic"] {
         assert!(dir.join(format!("regions_{species}.toml")).is_file());
-        assert!(dir
-            .join(format!("out/limits/regions_{species}.toml"))
-            .is_file());
+        assert!(dir.join(format!("report/regions_{species}.toml")).is_file());
     }
-    assert!(dir.join("out/limits/limits.json").is_file());
+    assert!(dir.join("report/limits.json").is_file());
 }
 
 #[test]
