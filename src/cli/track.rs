@@ -1,12 +1,11 @@
 //! `raygait track`: synthetic tracks (`raygait::request::track_synth`),
 //! and reading a track (tidy or DeepLabCut) as the fit would.
 
-use anyhow::Context;
 use clap::{Args, Subcommand};
 use raygait::io::track::read_track;
-use raygait::model::track::{DlcConfig, Track, Vertical};
+use raygait::model::track::Track;
 use raygait::request::track_synth::TrackSynthRequest;
-use std::collections::BTreeMap;
+use raygait::request::DlcSpec;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -18,93 +17,9 @@ pub enum TrackCmd {
     Info(InfoArgs),
 }
 
-/// How to read a DeepLabCut track: a sidecar TOML, flags, or both (flags win).
-#[derive(Args, Default)]
-pub struct DlcArgs {
-    /// Sidecar TOML with the DeepLabCut options (keys: fps, px_per_mm,
-    /// vertical, likelihood_cutoff, reference, zero_px, individual,
-    /// [stations] bodypart = station).
-    #[arg(long)]
-    pub dlc_config: Option<PathBuf>,
-    /// Body parts to chord stations: bodypart=station,...
-    #[arg(long, value_delimiter = ',')]
-    pub dlc_map: Vec<String>,
-    /// Image scale (pixels per mm).
-    #[arg(long)]
-    pub px_per_mm: Option<f64>,
-    /// Image axis that carries z up, with its sign: -y (default: image y
-    /// points down), y, -x or x.
-    #[arg(long, allow_hyphen_values = true)]
-    pub vertical: Option<Vertical>,
-    /// Frame rate (frames per second); t = frame / fps.
-    #[arg(long)]
-    pub fps: Option<f64>,
-    /// Samples with a likelihood below this are masked (default 0.6).
-    #[arg(long)]
-    pub likelihood_cutoff: Option<f64>,
-    /// Body part whose vertical coordinate is the rest plane in each frame.
-    #[arg(long)]
-    pub dlc_reference: Option<String>,
-    /// Fixed image coordinate of the rest plane (px).
-    #[arg(long, alias = "dlc-zero-px", allow_hyphen_values = true)]
-    pub zero_px: Option<f64>,
-    /// Individual to read from a multi-animal (4 header rows) file.
-    #[arg(long)]
-    pub dlc_individual: Option<String>,
-}
-
-impl DlcArgs {
-    fn given(&self) -> bool {
-        self.dlc_config.is_some()
-            || !self.dlc_map.is_empty()
-            || self.px_per_mm.is_some()
-            || self.vertical.is_some()
-            || self.fps.is_some()
-            || self.likelihood_cutoff.is_some()
-            || self.dlc_reference.is_some()
-            || self.zero_px.is_some()
-            || self.dlc_individual.is_some()
-    }
-
-    /// The merged DeepLabCut config, when any option was given.
-    pub fn config(&self) -> anyhow::Result<Option<DlcConfig>> {
-        if !self.given() {
-            return Ok(None);
-        }
-        let base = match &self.dlc_config {
-            Some(p) => DlcConfig::read(p)?,
-            None => DlcConfig::default(),
-        };
-        let mut stations = BTreeMap::new();
-        for item in &self.dlc_map {
-            let (part, c) = item
-                .split_once('=')
-                .with_context(|| format!("--dlc-map `{item}`: write bodypart=station"))?;
-            let c: f64 = c
-                .trim()
-                .parse()
-                .with_context(|| format!("--dlc-map `{item}`: `{c}` is not a number"))?;
-            stations.insert(part.trim().to_string(), c);
-        }
-        Ok(Some(base.overridden_by(DlcConfig {
-            fps: self.fps,
-            px_per_mm: self.px_per_mm,
-            vertical: self.vertical,
-            likelihood_cutoff: self.likelihood_cutoff,
-            reference: self.dlc_reference.clone(),
-            zero_px: self.zero_px,
-            individual: self.dlc_individual.clone(),
-            stations,
-        })))
-    }
-}
-
 /// Reads `path` as a track, DeepLabCut options from `dlc`; prints warnings.
-pub fn load_track(path: &std::path::Path, dlc: &DlcArgs) -> anyhow::Result<Track> {
-    let opts = match dlc.config()? {
-        Some(c) => Some(c.resolve()?),
-        None => None,
-    };
+fn load_track(path: &std::path::Path, dlc: &DlcSpec) -> anyhow::Result<Track> {
+    let opts = dlc.resolve(&raygait::request::Place::cwd())?;
     let track = read_track(path, opts.as_ref())?;
     for w in &track.warnings {
         eprintln!("warning: {w}");
@@ -118,7 +33,7 @@ pub struct InfoArgs {
     #[arg(long)]
     track: PathBuf,
     #[command(flatten)]
-    dlc: DlcArgs,
+    dlc: DlcSpec,
 }
 
 #[derive(Args)]
