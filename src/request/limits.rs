@@ -31,7 +31,7 @@ pub struct LimitsRequest {
     /// `{species}` in it is replaced.
     #[arg(long, alias = "out", default_value = OUT_FILE, value_name = "FILE")]
     pub out_file: PathBuf,
-    /// Folder for the figures (curves_<species>, bars_<species>; SVG and
+    /// Folder for the figures (`curves_<species>`, `bars_<species>`; SVG and
     /// PNG). Default: the region file's folder.
     #[arg(long, alias = "plots", value_name = "DIR")]
     pub plot_dir: Option<PathBuf>,

@@ -226,8 +226,12 @@ impl GaitSpec {
             .try_for_each(|(name, v)| finite(name, v))
     }
 
-    /// The gait, and its covariance when a gait file carries one.
+    /// The gait, and its covariance when a gait file carries one (the
+    /// gait in memory at `at`, a fit's, when there is one).
     pub fn load(&self, at: &Place) -> Result<GaitFile> {
+        if let Some(held) = at.gait() {
+            return Ok(held.clone());
+        }
         match &self.gait {
             Some(GaitRef::File(p)) => read_gait(&at.input("gait", p)?),
             Some(GaitRef::Inline(g)) => Ok(GaitFile {
@@ -399,7 +403,7 @@ pub(crate) fn finite(item: &str, value: f64) -> Result<()> {
 pub struct DlcSpec {
     /// Sidecar TOML with the DeepLabCut options (keys: fps, px_per_mm,
     /// vertical, likelihood_cutoff, reference, zero_px, individual,
-    /// [stations] bodypart = station).
+    /// `[stations]` bodypart = station).
     #[arg(long)]
     #[serde(alias = "dlc")]
     pub dlc_config: Option<PathBuf>,

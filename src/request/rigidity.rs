@@ -38,7 +38,7 @@ pub struct RigidityRequest {
     /// above the digitizing noise (2 sigma / segment length).
     #[arg(long, default_value_t = percent(RigidityOptions::default().segment_tolerance))]
     pub segment_tolerance: f64,
-    /// Draw each radial's side view to BASE.svg/.png (BASE_r<R> with
+    /// Draw each radial's side view to BASE.svg/.png (`BASE_r<R>` with
     /// several radials).
     #[arg(long, value_name = "BASE")]
     pub plot: Option<PathBuf>,
