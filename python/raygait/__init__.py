@@ -47,6 +47,7 @@ __all__ = [
     "Track",
     "Verdict",
     "envelope",
+    "feasible_probability",
     "fit",
     "hydro",
     "irjp",
@@ -281,13 +282,9 @@ def maxamp(
         "confidence": None if confidence is None else float(confidence),
         "steps": _count("steps", steps),
     }
-    held = None
-    if isinstance(gait, Fit):
-        request["gait"] = "<Fit>"
-        held = json.dumps(gait.to_dict())
-    elif gait is not None:
+    if gait is not None:
         request.update(_gait_keys(gait))
-    return _raygait.maxamp(json.dumps(request), skel, regions, held)
+    return _raygait.maxamp(json.dumps(request), skel, regions, _held_fit(gait))
 
 
 def envelope(
@@ -359,9 +356,12 @@ class Answer:
         return f"<raygait {self.kind} answer: {shown}>"
 
 
-def _gait_keys(gait: Union[Gait, Mapping[str, float], PathLike]) -> dict:
-    """The request's gait keys of a Gait, a mapping of the gait keys, or a
-    gait file's path (a ``fit --json`` output)."""
+def _gait_keys(gait: Union[Fit, Gait, Mapping[str, float], PathLike]) -> dict:
+    """The request's gait keys of a Fit (held in memory, see
+    :func:`_held_fit`), a Gait, a mapping of the gait keys, or a gait
+    file's path (a ``fit --json`` output)."""
+    if isinstance(gait, Fit):
+        return {"gait": "<Fit>"}
     if isinstance(gait, Gait):
         return {"gait": gait.to_dict()}
     if isinstance(gait, Mapping):
@@ -369,15 +369,22 @@ def _gait_keys(gait: Union[Gait, Mapping[str, float], PathLike]) -> dict:
     return {"gait": os.fspath(gait)}
 
 
+def _held_fit(gait: Any) -> Optional[str]:
+    """A Fit's report as JSON, which stands in for its gait file (the gait
+    with its covariance); None for any other gait."""
+    return json.dumps(gait.to_dict()) if isinstance(gait, Fit) else None
+
+
 def _ask(kind: str, request: dict, skel: Optional[Skeleton] = None,
-         regions: Optional[Regions] = None, track: Optional[Track] = None) -> Answer:
-    text, notes = _raygait.answer(kind, json.dumps(request), skel, regions, track)
+         regions: Optional[Regions] = None, track: Optional[Track] = None,
+         fit: Optional[str] = None) -> Answer:
+    text, notes = _raygait.answer(kind, json.dumps(request), skel, regions, track, fit)
     return Answer(kind, json.loads(text), notes)
 
 
 def hydro(
     skel: Skeleton,
-    gait: Union[Gait, Mapping[str, float], PathLike],
+    gait: Union[Fit, Gait, Mapping[str, float], PathLike],
     *,
     speed_m_s: float,
     frequency_hz: float,
@@ -405,7 +412,25 @@ def hydro(
         "harmonics": int(harmonics),
         "gradient": bool(gradient),
     }
-    return _ask("hydro", request, skel)
+    return _ask("hydro", request, skel, fit=_held_fit(gait))
+
+
+def feasible_probability(
+    skel: Skeleton,
+    gait: Union[Fit, Gait, Mapping[str, float], PathLike],
+    regions: Regions,
+    *,
+    steps: int = 100,
+) -> dict:
+    """The probability that every link of ``skel`` holds under ``gait``,
+    each region's failure strain Normal(mean, SD) and, for a :class:`Fit`
+    or a ``fit --json`` file, the gait uncertain too (its covariance): the
+    ``feasibility`` object of ``raygait simulate --regions ... --json``
+    (``feasible_probability``, its standard error, and per region the
+    probability of holding and of failing first).
+    """
+    request = {**_gait_keys(gait), "steps": _count("steps", steps)}
+    return _ask("simulate", request, skel, regions, fit=_held_fit(gait))["feasibility"]
 
 
 def _paths(paths: Union[PathLike, Sequence[PathLike]]) -> list:

@@ -228,6 +228,7 @@ def answer(
     skeleton: Optional[Skeleton] = None,
     regions: Optional[Regions] = None,
     track: Optional[Track] = None,
+    fit: Optional[str] = None,
 ) -> Tuple[str, List[str]]:
     """Answers the request of ``kind`` (``simulate``, ``hydro``, ``fit``,
     ``maxamp``, ``limits``, ``rigidity``, ``irjp``, ``sensitivity``,

@@ -26,6 +26,7 @@ struct Held {
     skeleton: Option<raygait::Skeleton>,
     regions: Option<raygait::model::regions::RegionSet>,
     track: Option<raygait::model::track::Track>,
+    gait: Option<raygait::io::gait::GaitFile>,
 }
 
 impl Held {
@@ -39,6 +40,9 @@ impl Held {
         }
         if let Some(t) = self.track {
             at = at.with_track(t);
+        }
+        if let Some(g) = self.gait {
+            at = at.with_gait(g);
         }
         at
     }
@@ -56,9 +60,9 @@ fn defaults<R: Request>() -> raygait::Result<String> {
 
 /// Answers the request of `kind` (`simulate`, `hydro`, ...) given as JSON;
 /// returns the answer's JSON and the run's notes (`warning: ...`,
-/// `wrote PATH`).
+/// `wrote PATH`). `fit`, a fit's JSON report, stands in for the gait file.
 #[pyfunction]
-#[pyo3(signature = (kind, request, skeleton=None, regions=None, track=None))]
+#[pyo3(signature = (kind, request, skeleton=None, regions=None, track=None, fit=None))]
 fn answer(
     py: Python<'_>,
     kind: &str,
@@ -66,11 +70,16 @@ fn answer(
     skeleton: Option<PyRef<'_, Skeleton>>,
     regions: Option<PyRef<'_, Regions>>,
     track: Option<PyRef<'_, Track>>,
+    fit: Option<&str>,
 ) -> PyResult<(String, Vec<String>)> {
+    let gait = fit
+        .map(|text| raygait::io::gait::parse_gait(text, std::path::Path::new("<Fit>")))
+        .transpose();
     let held = Held {
         skeleton: skeleton.map(|s| s.inner.clone()),
         regions: regions.map(|r| r.inner.clone()),
         track: track.map(|t| t.inner.clone()),
+        gait: lib(gait)?,
     };
     let kind = kind.to_string();
     let request = request.to_string();

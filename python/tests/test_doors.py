@@ -1,9 +1,11 @@
-"""The Python door agrees with the CLI: hydro's to_dict() equals
-``raygait hydro --json`` on a skeleton that is not shipped, the signature
-defaults are the request's own, and dir(raygait) lists the public names."""
+"""The Python door agrees with the CLI: to_dict() of hydro, fit and maxamp
+(and feasible_probability's object) equals the command's ``--json`` on a
+skeleton that is not shipped, the signature defaults are the request's
+own, and dir(raygait) lists the public names."""
 
 import inspect
 import json
+import math
 
 import pytest
 
@@ -132,3 +134,35 @@ def test_fit_and_maxamp_defaults_are_the_request_defaults():
     for py, key in (("speed_m_s", "speed"), ("frequency_hz", "frequency"),
                     ("density_kg_m3", "density"), ("gait", "gait")):
         assert sig[py].default is None and best[key] is None, py
+
+
+def test_feasible_probability_of_a_fit_equals_the_cli_on_its_json(unshipped, unshipped_track,
+                                                                  tmp_path):
+    skel = rg.Skeleton.from_csv(unshipped)
+    regions = rg.Regions.from_toml(COWNOSE_REGIONS)
+    f = rg.fit(skel, str(unshipped_track), period_s=1.0, fix={"phase": 0.0}, starts=2)
+    fit_file = tmp_path / "fit.json"
+    fit_file.write_text(json.dumps(f.to_dict()))
+    p = rg.feasible_probability(skel, f, regions, steps=64)
+    j = cli_json("simulate", "--skeleton", str(unshipped), "--regions", COWNOSE_REGIONS,
+                 "--gait", str(fit_file), "--steps", "64", "--json")
+    assert p == j["feasibility"]
+    assert 0.0 <= p["feasible_probability"] <= 1.0
+    exact = rg.feasible_probability(skel, f.gait, regions, steps=64)
+    # The fitted gait taken as exact: no gait dimension is sampled, and with
+    # one Normal failure strain per region, independent across regions, the
+    # fin holds when every region does.
+    assert (exact["method"], exact["sampled_dimensions"]) == ("exact", 0)
+    assert p["sampled_dimensions"] > 0
+    assert exact["feasible_probability"] == pytest.approx(
+        math.prod(r["holds_probability"] for r in exact["regions"]), rel=1e-9)
+
+
+def test_hydro_of_a_fit_equals_the_hydro_of_its_file(unshipped, unshipped_track, tmp_path):
+    skel = rg.Skeleton.from_csv(unshipped)
+    f = rg.fit(skel, str(unshipped_track), period_s=1.0, fix={"phase": 0.0}, starts=2)
+    fit_file = tmp_path / "fit.json"
+    fit_file.write_text(json.dumps(f.to_dict()))
+    by_fit = rg.hydro(skel, f, speed_m_s=0.6, frequency_hz=1.3)
+    by_file = rg.hydro(skel, fit_file, speed_m_s=0.6, frequency_hz=1.3)
+    assert by_fit.to_dict() == by_file.to_dict()
