@@ -3,7 +3,7 @@
 //! (cells, checkpoint, JSON, CSV and heatmap).
 use criterion::{criterion_group, criterion_main, Criterion};
 use raygait::analysis::envelope::{EnvelopeSetup, Study};
-use raygait::studies::envelope;
+use raygait::request::envelope::sweep as envelope;
 use std::hint::black_box;
 use std::path::Path;
 

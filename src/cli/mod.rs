@@ -17,7 +17,6 @@ pub mod rigidity;
 pub mod sensitivity;
 pub mod simulate;
 pub mod skeleton;
-pub mod space;
 pub mod track;
 
 use std::path::{Component, Path, PathBuf};
@@ -49,6 +48,7 @@ pub fn run_problem(
         raygait::studies::problem::Problem::Envelope(_) => "cells",
         raygait::studies::problem::Problem::Calibrate(_) => "samples",
         raygait::studies::problem::Problem::Coverage(_) => "replicates",
+        raygait::studies::problem::Problem::Pareto(_) => "solves",
         _ => "evaluations",
     };
     let lines = progress::with_bar(unit, |p| {
@@ -74,6 +74,17 @@ pub fn answer_strict<R: raygait::request::Request>(
     let place = raygait::request::Place::cwd();
     let outcome = raygait::request::answer(request, &place, &raygait::solvers::progress::quiet)?;
     show(outcome, json, strict)
+}
+
+/// [`answer`], with a progress bar of `unit` (cells, solves) on stderr.
+pub fn answer_with_bar<R: raygait::request::Request>(
+    request: &R,
+    json: bool,
+    unit: &'static str,
+) -> anyhow::Result<ExitCode> {
+    let place = raygait::request::Place::cwd();
+    let outcome = progress::with_bar(unit, |p| raygait::request::answer(request, &place, p))?;
+    show(outcome, json, false)
 }
 
 /// Prints a request's outcome: its notes on stderr, then its answer as

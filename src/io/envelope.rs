@@ -65,6 +65,20 @@ impl EnvelopeConfig {
 }
 
 impl Envelope {
+    /// The envelope of `config` holding `cells` (in increasing k): whole,
+    /// or `shard`'s slice. Its format, version and fingerprint are set
+    /// here, the one place an envelope is assembled.
+    pub fn new(config: EnvelopeConfig, shard: Option<Shard>, cells: Vec<Cell>) -> Envelope {
+        Envelope {
+            format: FORMAT.into(),
+            version: VERSION,
+            fingerprint: config.fingerprint(),
+            config,
+            shard,
+            cells,
+        }
+    }
+
     /// The envelope as pretty JSON text (what `envelope.json` holds).
     pub fn to_json(&self) -> Result<String> {
         let mut s = serde_json::to_string_pretty(self)
@@ -462,14 +476,7 @@ pub fn merge(paths: &[PathBuf]) -> Result<Envelope> {
     }
     let mut cells: Vec<Cell> = parts.into_iter().flat_map(|(_, _, e)| e.cells).collect();
     cells.sort_by_key(|c| c.k);
-    let env = Envelope {
-        format: FORMAT.into(),
-        version: VERSION,
-        fingerprint,
-        config,
-        shard: None,
-        cells,
-    };
+    let env = Envelope::new(config, None, cells);
     env.validate(first)?;
     Ok(env)
 }

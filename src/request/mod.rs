@@ -19,6 +19,7 @@
 //! May use: every layer beneath it (`io`, `plot`, `analysis` and below).
 //! `studies` and the CLI sit above it.
 
+mod axis;
 mod keys;
 mod lists;
 mod pieces;
@@ -29,10 +30,15 @@ pub mod hydro;
 pub mod maxamp;
 pub mod simulate;
 
+pub mod envelope;
+pub mod pareto;
+
 pub use keys::{allowed_keys, from_json, from_toml, Unknown};
 pub use lists::{space_spec, Assign, Bound};
 pub use pieces::{DlcSpec, Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report};
 pub use place::Place;
+
+pub use axis::GridAxis;
 
 use crate::error::Result;
 use crate::solvers::progress::OnProgress;

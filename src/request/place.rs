@@ -20,6 +20,9 @@ pub struct Place {
     regions: Option<RegionSet>,
     track: Option<Track>,
     gait: Option<GaitFile>,
+    /// The FNV-1a 64 of the skeleton's and the region file's bytes, for
+    /// the skeleton and regions in memory (an envelope records them).
+    checksums: Option<[u64; 2]>,
 }
 
 impl Place {
@@ -88,6 +91,18 @@ impl Place {
     pub fn with_gait(mut self, gait: GaitFile) -> Place {
         self.gait = Some(gait);
         self
+    }
+
+    /// This place with the checksums of its skeleton's and region set's
+    /// files (FNV-1a 64 of their bytes), for the ones in memory.
+    pub fn with_checksums(mut self, skeleton: u64, regions: u64) -> Place {
+        self.checksums = Some([skeleton, regions]);
+        self
+    }
+
+    /// The checksums of the skeleton and regions in memory, if given.
+    pub fn checksums(&self) -> Option<[u64; 2]> {
+        self.checksums
     }
 
     /// The gait in memory, if any.

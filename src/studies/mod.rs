@@ -7,19 +7,18 @@
 //! [`findings`] checks every published finding under a criterion written
 //! in its problem file; [`calibrate`] samples the synthetic anatomy against
 //! those findings; [`coverage`] measures how often the fit's intervals
-//! contain the truth; [`envelope`] and [`tensile`] are the runs that read their inputs and
-//! write their files and figures.
+//! contain the truth; [`tensile`] is the run that reads its inputs and
+//! writes its files and figures (the envelope's and the Pareto front's are
+//! their requests', `crate::request`).
 //!
 //! May use: every layer below it (`analysis`, `io`, `plot` and their
 //! dependencies). Only the CLI sits above it.
 
 pub mod calibrate;
 pub mod coverage;
-pub mod envelope;
 pub mod experiments;
 pub mod file;
 pub mod findings;
-pub mod pareto;
 pub mod problem;
 pub mod swap;
 pub mod tensile;

@@ -5,12 +5,14 @@
 //! (default `out/<problem name>` beside the problem's folder's parent), each
 //! written atomically.
 
-use crate::analysis::envelope::{EnvelopeSetup, Study};
 use crate::error::{toml_error, Error, InputError, Result};
 use crate::model::gait::GaitDeg;
 use crate::request::{
     self, fit::FitRequest, hydro::HydroRequest, maxamp::MaxampRequest, simulate::SimulateRequest,
     Answer, Place, Request,
+};
+use crate::request::{
+    envelope::query::EnvelopeQueryRequest, envelope::EnvelopeRequest, pareto::ParetoRequest,
 };
 use crate::solvers::progress::{quiet, OnProgress};
 use crate::studies::file::ProblemFile;
@@ -34,8 +36,10 @@ pub enum Problem {
     /// The largest feasible amplitude (read by [`crate::request::from_toml`]).
     #[serde(skip)]
     Maxamp(Box<MaxampRequest>),
-    /// An envelope over a grid of two gait inputs (see [`crate::analysis::envelope`]).
-    Envelope(EnvelopeSetup),
+    /// An envelope over a grid of two gait inputs (read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Envelope(Box<EnvelopeRequest>),
     /// The paper's planform perturbation (`studies::TransplantProblem`).
     Transplant(crate::studies::transplant::TransplantProblem),
     /// Sobol indices over gait and IRJP factors (`studies::SobolProblem`).
@@ -52,6 +56,13 @@ pub enum Problem {
     Calibrate(crate::studies::calibrate::CalibrateProblem),
     /// The Monte Carlo coverage of the fit's intervals (`studies::coverage`).
     Coverage(Box<crate::studies::coverage::CoverageProblem>),
+    /// Answers from a saved envelope (read by [`crate::request::from_toml`]).
+    #[serde(skip)]
+    EnvelopeQuery(EnvelopeQueryRequest),
+    /// The Pareto front of thrust against efficiency (read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Pareto(Box<ParetoRequest>),
 }
 
 /// `kind = "limits"`: tensile records to regional failure limits (see
@@ -103,6 +114,9 @@ pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
         Some(HydroRequest::KIND) => Problem::Hydro(request::from_toml(text, file)?),
         Some(FitRequest::KIND) => Problem::Fit(Box::new(request::from_toml(text, file)?)),
         Some(MaxampRequest::KIND) => Problem::Maxamp(Box::new(request::from_toml(text, file)?)),
+        Some(EnvelopeRequest::KIND) => Problem::Envelope(Box::new(request::from_toml(text, file)?)),
+        Some(EnvelopeQueryRequest::KIND) => Problem::EnvelopeQuery(request::from_toml(text, file)?),
+        Some(ParetoRequest::KIND) => Problem::Pareto(Box::new(request::from_toml(text, file)?)),
         _ => toml::from_str(text).map_err(|e| toml_error(text, file, &e))?,
     };
     Ok(LoadedProblem {
@@ -136,7 +150,7 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Swap(p) => crate::studies::swap::run_swap(&lp.file, p),
         Problem::Limits(p) => run_limits(lp, p),
         Problem::Maxamp(r) => run_request(lp, r.as_ref()),
-        Problem::Envelope(p) => run_envelope(lp, p, progress),
+        Problem::Envelope(r) => run_request_with(lp, r.as_ref(), progress),
         Problem::Transplant(p) => run_transplant(lp, p),
         Problem::Sobol(p) => run_sobol(lp, p, progress),
         Problem::Morris(p) => run_morris(lp, p, progress),
@@ -144,6 +158,8 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Findings(p) => crate::studies::findings::run_findings(&lp.file, p).map(|(_, l)| l),
         Problem::Calibrate(p) => crate::studies::calibrate::run_calibrate(&lp.file, p, progress),
         Problem::Coverage(p) => crate::studies::coverage::run_coverage(&lp.file, p, progress),
+        Problem::EnvelopeQuery(r) => run_request(lp, r),
+        Problem::Pareto(r) => run_request_with(lp, r.as_ref(), progress),
     }
 }
 
@@ -158,6 +174,9 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
         Problem::Hydro(r) => request_json(lp, r),
         Problem::Fit(r) => request_json(lp, r.as_ref()),
         Problem::Maxamp(r) => request_json(lp, r.as_ref()),
+        Problem::Envelope(r) => request_json(lp, r.as_ref()),
+        Problem::EnvelopeQuery(r) => request_json(lp, r),
+        Problem::Pareto(r) => request_json(lp, r.as_ref()),
         Problem::Findings(p) => {
             let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
             Ok((crate::studies::experiments::json(&report)?, Vec::new()))
@@ -167,7 +186,7 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
             None,
             InputError::other(
                 None,
-                "`run --json` prints the report of the request kinds (simulate, hydro, fit, maxamp) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
+                "`run --json` prints the report of the request kinds (simulate, hydro, fit, maxamp, envelope, envelope_query, pareto) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
             ),
         )),
     }
@@ -363,43 +382,21 @@ fn run_limits(lp: &LoadedProblem, p: &LimitsProblem) -> Result<Vec<String>> {
     Ok(lines)
 }
 
-fn run_envelope(
-    lp: &LoadedProblem,
-    p: &EnvelopeSetup,
-    progress: OnProgress<'_>,
-) -> Result<Vec<String>> {
-    lp.file.existing("skeleton", &p.skeleton)?;
-    lp.file.existing("regions", &p.regions)?;
-    let base = lp.file.path.parent().unwrap_or(Path::new("."));
-    let study = Study::new(p, base)?;
-    let dir = lp.file.output_dir(&p.output_dir);
-    let outcome = crate::studies::envelope::run(&study, &dir, None, 0, progress)?;
-    let mut lines = study.warnings.clone();
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
-    lines.extend(outcome.notes);
-    let c = &outcome.envelope.config;
-    lines.push(format!(
-        "envelope: {} x {} cells over {} x {}; {} computed, {} resumed from the checkpoint",
-        c.x.n,
-        c.y.n,
-        c.x.param.name(),
-        c.y.param.name(),
-        outcome.computed,
-        outcome.resumed
-    ));
-    for w in &outcome.written {
-        lines.push(format!("wrote {}", w.display()));
-    }
-    Ok(lines)
-}
-
 /// A request kind of problem: its notes, the problem's title, the
 /// answer's summary and the `wrote` lines, in the order the command line
 /// prints them.
 fn run_request<R: Request>(lp: &LoadedProblem, r: &R) -> Result<Vec<String>> {
-    let outcome = request::answer(r, &Place::problem(&lp.file.path), &quiet)?;
+    run_request_with(lp, r, &quiet)
+}
+
+/// [`run_request`], reporting to `progress` (the cells of an envelope,
+/// the solves of a Pareto front).
+fn run_request_with<R: Request>(
+    lp: &LoadedProblem,
+    r: &R,
+    progress: OnProgress<'_>,
+) -> Result<Vec<String>> {
+    let outcome = request::answer(r, &Place::problem(&lp.file.path), progress)?;
     let (wrote, mut lines): (Vec<String>, Vec<String>) = outcome
         .notes
         .into_iter()

@@ -385,7 +385,7 @@ fn calibrate_refuses_a_findings_file_of_another_kind() {
 /// species (for the Table 1 mark of `hydro pareto`).
 #[test]
 fn the_reconstructed_parameters_make_the_shipped_skeletons() {
-    use raygait::studies::pareto::shipped_species;
+    use raygait::request::pareto::report::shipped_species;
     use raygait::synth::skeleton::{generate, SynthParams};
     let cases = [
         ("cownose", SynthParams::reconstructed_cownose()),

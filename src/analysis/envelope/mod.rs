@@ -46,111 +46,75 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-/// How an envelope is set up: the command line's and problem files' inputs.
-/// Paths are as given (relative to the working folder or problem file).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// How an envelope is set up: the inputs of `raygait::request::envelope`
+/// once read and checked there. Paths are as given (relative to the
+/// working folder or problem file) and only recorded.
+#[derive(Debug, Clone, PartialEq)]
 pub struct EnvelopeSetup {
-    /// Free text (problem files).
-    #[serde(default)]
-    pub title: String,
     /// Skeleton joint table.
     pub skeleton: PathBuf,
     /// Flatness tolerance (mm); default 1% of the chord.
-    #[serde(default)]
     pub max_rest_z: Option<f64>,
     /// Region file.
     pub regions: PathBuf,
     /// Level k.
-    #[serde(default)]
     pub level: f64,
     /// Target point.
-    #[serde(default = "default_target")]
     pub target: Target,
     /// X axis, `NAME:FROM:TO:N`.
-    #[serde(default = "default_x")]
     pub x: String,
     /// Y axis.
-    #[serde(default = "default_y")]
     pub y: String,
     /// Fixed values of the inputs that are not axes (edge units), and `phase`.
-    #[serde(default)]
     pub fix: BTreeMap<String, f64>,
     /// Bounds; only `theta_max` (deg) applies.
-    #[serde(default)]
     pub bounds: BTreeMap<String, [f64; 2]>,
     /// delta = ratio * theta_max in every cell.
-    #[serde(default)]
     pub delta_ratio: Option<f64>,
     /// Whose Table 1 gait to mark: `cownose`, `atlantic` or `both`; default
     /// from the region file's `species`, both when it names neither.
-    #[serde(default)]
     pub species: Option<String>,
     /// theta_max (deg) of the feasible-boundary contour; default the marked
     /// species' Table 1 theta_max.
-    #[serde(default)]
     pub contour_theta_max_deg: Option<f64>,
     /// Samples per cycle.
-    #[serde(default = "default_steps")]
     pub steps: usize,
     /// Scan step in theta_max (deg).
-    #[serde(default = "default_scan")]
     pub scan_step_deg: f64,
     /// Tolerance on theta_max (deg).
-    #[serde(default = "default_tol")]
     pub theta_tol_deg: f64,
-    /// Output folder (problem files).
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
     /// What each cell maximizes (default the amplitude).
-    #[serde(default)]
     pub objective: Objective,
-    /// The flow of a hydro objective (`[flow]`: `speed` m/s, `frequency`
-    /// Hz, `density` kg/m^3).
-    #[serde(default)]
+    /// The flow of a hydro objective (`speed` m/s, `frequency` Hz,
+    /// `density` kg/m^3).
     pub flow: Option<FlowConditions>,
 }
 
-fn default_target() -> Target {
-    Target::Tip
-}
-fn default_x() -> String {
-    "nc:0:2:41".into()
-}
-fn default_y() -> String {
-    "ns:0:1:21".into()
-}
-fn default_steps() -> usize {
-    MaxAmpSettings::default().steps
-}
-fn default_scan() -> f64 {
-    MaxAmpSettings::default().scan_step_deg
-}
-fn default_tol() -> f64 {
-    MaxAmpSettings::default().theta_tol_deg
-}
+/// The default X axis.
+pub const DEFAULT_X: &str = "nc:0:2:41";
+/// The default Y axis.
+pub const DEFAULT_Y: &str = "ns:0:1:21";
 
 impl EnvelopeSetup {
     /// A setup with the defaults for the two files.
     pub fn new(skeleton: PathBuf, regions: PathBuf) -> Self {
+        let settings = MaxAmpSettings::default();
         EnvelopeSetup {
-            title: String::new(),
             skeleton,
             max_rest_z: None,
             regions,
             level: 0.0,
             target: Target::Tip,
-            x: default_x(),
-            y: default_y(),
+            x: DEFAULT_X.into(),
+            y: DEFAULT_Y.into(),
             fix: BTreeMap::new(),
             bounds: BTreeMap::new(),
             delta_ratio: None,
             species: None,
             contour_theta_max_deg: None,
-            steps: default_steps(),
-            scan_step_deg: default_scan(),
-            theta_tol_deg: default_tol(),
-            output_dir: None,
+            steps: settings.steps,
+            scan_step_deg: settings.scan_step_deg,
+            theta_tol_deg: settings.theta_tol_deg,
             objective: Objective::Amplitude,
             flow: None,
         }

@@ -10,9 +10,7 @@
 
 use crate::analysis::envelope::{Cell, Envelope, EnvelopeSetup, Shard, Study};
 use crate::error::{Error, Result};
-use crate::io::envelope::{
-    checkpoint_name, read_checkpoint, shard_file_name, Checkpoint, FORMAT, VERSION,
-};
+use crate::io::envelope::{checkpoint_name, read_checkpoint, shard_file_name, Checkpoint};
 use crate::io::skeleton::read_skeleton;
 use crate::io::{fnv1a64, OutputSet};
 use crate::model::regions::RegionSet;
@@ -114,14 +112,7 @@ pub fn run(
     for c in fresh {
         all.insert(c.k, c);
     }
-    let envelope = Envelope {
-        format: FORMAT.into(),
-        version: VERSION,
-        fingerprint,
-        config: config.clone(),
-        shard,
-        cells: all.into_values().collect(),
-    };
+    let envelope = Envelope::new(config.clone(), shard, all.into_values().collect());
     envelope.validate(&ckpt)?;
     match shard {
         Some(s) => out.write(shard_file_name(s), envelope.to_json()?.as_bytes())?,

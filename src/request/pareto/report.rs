@@ -1,4 +1,4 @@
-//! `raygait hydro pareto`: the Pareto front of thrust against efficiency
+//! The Pareto front of thrust against efficiency
 //! ([`crate::analysis::maxamp::pareto_front`]) written as a table
 //! (`pareto.csv`, `pareto.json`) and a figure (`pareto.svg`, `pareto.png`),
 //! with the species' Table 1 gait (Russo et al. 2015) estimated at the same
