@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 /// A folder with a synthetic skeleton that no file of the checkout holds
 /// (a narrower cownose with more radials and another joint pattern).
-fn unshipped(name: &str) -> (PathBuf, PathBuf) {
+pub(crate) fn unshipped(name: &str) -> (PathBuf, PathBuf) {
     let dir = temp_dir(name);
     let skel = dir.join("fin.csv");
     let (code, _, err) = raygait(
@@ -39,12 +39,12 @@ fn unshipped(name: &str) -> (PathBuf, PathBuf) {
     (dir, skel)
 }
 
-fn json(text: &str) -> serde_json::Value {
+pub(crate) fn json(text: &str) -> serde_json::Value {
     serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
 }
 
 /// The answer of the library's request read from the problem text.
-fn library<R: Request>(problem: &Path) -> serde_json::Value {
+pub(crate) fn library<R: Request>(problem: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(problem).expect("problem");
     let r: R = from_toml(&text, problem).unwrap_or_else(|e| panic!("{e}"));
     let outcome = request::answer(
@@ -57,7 +57,7 @@ fn library<R: Request>(problem: &Path) -> serde_json::Value {
 }
 
 /// The three doors on one question: `cli` args, a problem file of `body`.
-fn three_doors<R: Request>(dir: &Path, cli: &[&str], body: &str) -> serde_json::Value {
+pub(crate) fn three_doors<R: Request>(dir: &Path, cli: &[&str], body: &str) -> serde_json::Value {
     let (code, out, err) = raygait(cli, Some(dir));
     assert_eq!(code, 0, "{err}");
     let problem = dir.join(format!("{}.toml", R::KIND));
@@ -320,9 +320,9 @@ fn maxamp_headroom_answers_alike_through_every_door() {
 
 /// The request and a clap parser over it, as `cli/` flattens it.
 #[derive(Parser)]
-struct Flags<R: clap::Args> {
+pub(crate) struct Flags<R: clap::Args> {
     #[command(flatten)]
-    request: R,
+    pub(crate) request: R,
 }
 
 #[test]
@@ -350,7 +350,7 @@ fn clap_defaults_are_the_request_defaults() {
 }
 
 /// The long flags of request `R` in snake_case, and its problem keys, sorted.
-fn flags_and_keys<R: Request + clap::Args>() -> (Vec<String>, Vec<String>) {
+pub(crate) fn flags_and_keys<R: Request + clap::Args>() -> (Vec<String>, Vec<String>) {
     let mut flags: Vec<String> = <Flags<R> as clap::CommandFactory>::command()
         .get_arguments()
         .filter_map(|a| a.get_long().map(|l| l.replace('-', "_")))

@@ -11,6 +11,7 @@ mod deprecated;
 mod docs;
 mod domain;
 mod doors;
+mod doors_envelope;
 mod envelope;
 mod envelope_objective;
 mod failure_map;
