@@ -50,6 +50,7 @@ __all__ = [
     "fit",
     "hydro",
     "maxamp",
+    "pareto",
     "read_deeplabcut",
     "read_track",
     "simulate",
@@ -284,6 +285,11 @@ def maxamp(
     return _raygait.maxamp(json.dumps(request), skel, regions, held)
 
 
+def _axis(a: Tuple[str, float, float, int]) -> dict:
+    """The request's typed axis of ``(name, from, to, n)``."""
+    return {"param": _space_name(a[0]), "from": float(a[1]), "to": float(a[2]), "n": int(a[3])}
+
+
 def envelope(
     skel: Skeleton,
     regions: Regions,
@@ -295,7 +301,16 @@ def envelope(
     delta_ratio: Optional[float] = None,
     level: float = 0.0,
     target: str = "tip",
+    objective: str = "amplitude",
+    speed_m_s: Optional[float] = None,
+    frequency_hz: Optional[float] = None,
+    density_kg_m3: Optional[float] = None,
+    gait: Union[Fit, Gait, Mapping[str, float], PathLike, None] = None,
+    species: Optional[str] = None,
+    contour_theta_max: Optional[float] = None,
     steps: int = 100,
+    scan_step: float = 0.25,
+    theta_tol: float = 1e-4,
     threads: int = 0,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Envelope:
@@ -303,24 +318,85 @@ def envelope(
     ``raygait envelope`` sweeps it.
 
     ``x`` and ``y`` are ``(name, from, to, n)`` with name ``nc``, ``ns`` or
-    ``delta_deg``. ``threads`` = 0 uses every core. ``progress(done,
-    total)`` is called as each cell finishes; an exception it raises stops
-    the sweep and is raised here.
+    ``delta_deg``. ``fix``, ``bounds`` (theta_max only) and ``delta_ratio``
+    are as :func:`maxamp`'s; ``gait`` (a :class:`Fit`, a :class:`Gait`, a
+    mapping of the gait keys or a gait file) keeps its inputs that are not
+    axes, its phase and (unless delta is an axis) its up:down ratio in every
+    cell. ``objective`` is ``amplitude``, or, in the flow ``speed_m_s`` /
+    ``frequency_hz``, ``thrust``, ``efficiency`` or ``thrust-per-power``
+    (each cell's best value within its limits). ``species`` marks a Table 1
+    gait and ``contour_theta_max`` sets the figure's contour, as the CLI's
+    flags do. ``threads`` = 0 uses every core. ``progress(done, total)`` is
+    called as each cell finishes; an exception it raises stops the sweep and
+    is raised here. ``to_dict()`` is what the CLI's ``envelope.json`` holds
+    (and ``raygait envelope ... --json`` prints).
     """
-    return _raygait.envelope(
-        skel,
-        regions,
-        (_space_name(x[0]), float(x[1]), float(x[2]), int(x[3])),
-        (_space_name(y[0]), float(y[1]), float(y[2]), int(y[3])),
-        fix=_space(fix),
-        bounds=_space(bounds),
-        delta_ratio=delta_ratio,
-        level=level,
-        target=target,
-        steps=steps,
-        threads=threads,
-        progress=progress,
-    )
+    request = {
+        "x": _axis(x),
+        "y": _axis(y),
+        "fix": {} if fix is None else {k: float(v) for k, v in fix.items()},
+        "bounds": {} if bounds is None else {k: [float(v[0]), float(v[1])]
+                                              for k, v in bounds.items()},
+        "delta_ratio": delta_ratio,
+        "level": float(level),
+        "target": target,
+        "objective": objective,
+        "speed": None if speed_m_s is None else float(speed_m_s),
+        "frequency": None if frequency_hz is None else float(frequency_hz),
+        "density": None if density_kg_m3 is None else float(density_kg_m3),
+        "species": species,
+        "contour_theta_max": None if contour_theta_max is None else float(contour_theta_max),
+        "steps": _count("steps", steps),
+        "scan_step": float(scan_step),
+        "theta_tol": float(theta_tol),
+        "threads": _count("threads", threads),
+    }
+    held = None
+    if isinstance(gait, Fit):
+        request["gait"] = "<Fit>"
+        held = json.dumps(gait.to_dict())
+    elif gait is not None:
+        request.update(_gait_keys(gait))
+    return _raygait.envelope(json.dumps(request), skel, regions, held, progress)
+
+
+def pareto(
+    skel: Skeleton,
+    regions: Regions,
+    *,
+    speed_m_s: float,
+    frequency_hz: float,
+    density_kg_m3: Optional[float] = None,
+    fix: Optional[Mapping[str, float]] = None,
+    bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
+    free: Optional[Sequence[str]] = None,
+    delta_ratio: Optional[float] = None,
+    level: float = 0.0,
+    points: int = 9,
+    steps: int = 100,
+) -> "Answer":
+    """The Pareto front of mean thrust against Froude efficiency over the
+    gaits within every strain limit at swimming speed ``speed_m_s`` (m/s)
+    and fin-beat frequency ``frequency_hz`` (Hz), as ``raygait hydro
+    pareto`` finds it: ``points`` solves from the largest thrust to the best
+    efficiency. ``fix``, ``bounds``, ``free`` and ``delta_ratio`` are as
+    :func:`maxamp`'s. ``to_dict()`` equals ``raygait hydro pareto ...
+    --json`` (what its ``pareto.json`` holds); no file is written.
+    """
+    request = {
+        "speed": float(speed_m_s),
+        "frequency": float(frequency_hz),
+        "density": None if density_kg_m3 is None else float(density_kg_m3),
+        "fix": {} if fix is None else {k: float(v) for k, v in fix.items()},
+        "bounds": {} if bounds is None else {k: [float(v[0]), float(v[1])]
+                                              for k, v in bounds.items()},
+        "free": [] if free is None else list(free),
+        "delta_ratio": delta_ratio,
+        "level": float(level),
+        "points": _count("points", points),
+        "steps": _count("steps", steps),
+    }
+    return _ask("pareto", request, skel, regions)
 
 
 class Answer:

@@ -207,20 +207,23 @@ class Envelope:
     def y(self) -> Tuple[str, F64]: ...
     def query(self, **kwargs: float) -> Dict[str, Any]:
         """``raygait envelope query --json``: a point by the axes' names,
-        optionally with ``theta_max_deg=`` or ``amplitude_mm=``."""
+        optionally with ``theta_max_deg=``, ``amplitude_mm=`` or ``value=``."""
+    @staticmethod
+    def load(path: str) -> "Envelope":
+        """Reads an envelope file (``envelope.json``)."""
     def to_dict(self) -> Dict[str, Any]:
         """The envelope file's object."""
     def save(self, path: str) -> None:
         """Writes the envelope file."""
 
 def envelope(
+    request: str,
     skel: Skeleton,
     regions: Regions,
-    x: Tuple[str, float, float, int],
-    y: Tuple[str, float, float, int],
-    **settings: Any,
+    fit: Optional[str] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Envelope:
-    """Called by :func:`raygait.envelope`, which documents the settings."""
+    """Called by :func:`raygait.envelope`, which documents the request's keys."""
 
 def answer(
     kind: str,

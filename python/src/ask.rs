@@ -10,9 +10,12 @@ use crate::fin::{Regions, Skeleton};
 use crate::lib;
 use crate::track::Track;
 use pyo3::prelude::*;
+use raygait::request::envelope::query::EnvelopeQueryRequest;
+use raygait::request::envelope::EnvelopeRequest;
 use raygait::request::fit::FitRequest;
 use raygait::request::hydro::HydroRequest;
 use raygait::request::maxamp::MaxampRequest;
+use raygait::request::pareto::ParetoRequest;
 use raygait::request::simulate::SimulateRequest;
 use raygait::request::{self, Place, Request};
 
@@ -74,6 +77,8 @@ fn answer(
         HydroRequest::KIND => ask::<HydroRequest>(&request, held),
         FitRequest::KIND => ask::<FitRequest>(&request, held),
         MaxampRequest::KIND => ask::<MaxampRequest>(&request, held),
+        EnvelopeQueryRequest::KIND => ask::<EnvelopeQueryRequest>(&request, held),
+        ParetoRequest::KIND => ask::<ParetoRequest>(&request, held),
         other => Err(unknown_kind(other)),
     }))
 }
@@ -88,6 +93,9 @@ fn request_defaults(kind: &str) -> PyResult<String> {
         HydroRequest::KIND => defaults::<HydroRequest>(),
         FitRequest::KIND => defaults::<FitRequest>(),
         MaxampRequest::KIND => defaults::<MaxampRequest>(),
+        EnvelopeRequest::KIND => defaults::<EnvelopeRequest>(),
+        EnvelopeQueryRequest::KIND => defaults::<EnvelopeQueryRequest>(),
+        ParetoRequest::KIND => defaults::<ParetoRequest>(),
         other => Err(unknown_kind(other)),
     })
 }

@@ -1,19 +1,17 @@
 //! The largest feasible flap and its map over two gait inputs: `maxamp`
-//! (the library's request, `raygait::request::maxamp`) and `envelope`
-//! (`analysis::envelope`, its gait space through the serde form
-//! `SpaceSpec`: names `theta_max`, `nc`, `ns`, `delta`, `phase`; degrees
-//! for angles).
+//! and `envelope`, built on the library's requests
+//! (`raygait::request::maxamp`, `raygait::request::envelope`).
 
 use crate::fin::{Gait, Regions, Skeleton};
 use crate::{lib, to_python, Raised};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
-use raygait::analysis::envelope::{Axis, Demand, Envelope as LibEnvelope, EnvelopeSetup, Study};
-use raygait::analysis::maxamp::Target;
-use raygait::io::envelope::{FORMAT, VERSION};
+use raygait::analysis::envelope::{Axis, Envelope as LibEnvelope};
 use raygait::io::gait::parse_gait;
+use raygait::request::envelope::query::EnvelopeQueryRequest;
+use raygait::request::envelope::EnvelopeRequest;
 use raygait::request::maxamp::{MaxampAnswer, MaxampRequest};
-use raygait::request::Place;
+use raygait::request::{Place, Request};
 use raygait::solvers::progress::quiet;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -140,58 +138,44 @@ impl Envelope {
 
     /// Queries the envelope as `raygait envelope query --json` does:
     /// `query(nc=0.6, ns=0.2)` interpolates at a point (names of the two
-    /// axes; `delta_deg` for delta), adding `theta_max_deg=` or
-    /// `amplitude_mm=` judges that demand there; a demand alone gives the
-    /// stretches of the grid that reach it.
+    /// axes; `delta_deg` for delta), adding `theta_max_deg=`,
+    /// `amplitude_mm=` or `value=` judges that demand there; a demand alone
+    /// gives the stretches of the grid that reach it. The keywords are the
+    /// query request's (`raygait::request::envelope::query`).
     #[pyo3(signature = (**kwargs))]
     fn query<'py>(
         &self,
         py: Python<'py>,
         kwargs: Option<BTreeMap<String, f64>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let c = &self.inner.config;
-        let (mut xv, mut yv, mut demand) = (None, None, None);
+        let mut q = EnvelopeQueryRequest::default();
         for (key, v) in kwargs.unwrap_or_default() {
-            let name = key.strip_suffix("_deg").unwrap_or(&key);
-            let slot = match name {
-                "theta_max" => Some(Demand::ThetaMax(v)),
-                "amplitude_mm" => Some(Demand::Amplitude(v)),
-                n if n == c.x.param.name() => {
-                    xv = Some(v);
-                    None
-                }
-                n if n == c.y.param.name() => {
-                    yv = Some(v);
-                    None
-                }
+            let slot = match key.as_str() {
+                "nc" => &mut q.nc,
+                "ns" => &mut q.ns,
+                "delta" | "delta_deg" => &mut q.delta,
+                "theta_max" | "theta_max_deg" => &mut q.theta_max,
+                "amplitude" | "amplitude_mm" => &mut q.amplitude,
+                "value" => &mut q.value,
                 _ => {
                     return Err(crate::Error::new_err(format!(
-                        "`{key}` is not an axis of this envelope: its axes are {} and {}",
-                        c.x.param.name(),
-                        c.y.param.name()
+                        "`{key}` is not an axis of this envelope or a demand: use nc, ns, delta_deg, theta_max_deg, amplitude_mm or value"
                     )))
                 }
             };
-            if slot.is_some() {
-                if demand.is_some() {
-                    return Err(crate::Error::new_err(
-                        "give theta_max_deg or amplitude_mm, not both",
-                    ));
-                }
-                demand = slot;
-            }
+            *slot = Some(v);
         }
-        match (xv, yv, demand) {
-            (Some(x), Some(y), d) => {
-                to_python(py, &lib(self.inner.forward(x, y, d))?.to_json_value())
-            }
-            (None, None, Some(d)) => to_python(py, &lib(self.inner.inverse(d))?),
-            _ => Err(crate::Error::new_err(format!(
-                "give a point ({} and {}) or a demand (amplitude_mm or theta_max_deg)",
-                c.x.param.name(),
-                c.y.param.name()
-            ))),
-        }
+        lib(q.validate_demand())?;
+        to_python(py, &lib(q.ask(&self.inner, "this envelope"))?)
+    }
+
+    /// Reads an envelope file (`envelope.json`, a whole envelope or a
+    /// shard's), checked as `raygait envelope query` reads it.
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Envelope> {
+        Ok(Envelope {
+            inner: lib(LibEnvelope::read(&path))?,
+        })
     }
 
     /// The envelope as its file (`envelope.json`) holds it.
@@ -207,42 +191,33 @@ impl Envelope {
 }
 
 /// Sweeps the envelope; called by `raygait.envelope`, which documents it.
+/// `request` is the envelope request as JSON (the keys of `raygait
+/// envelope`); the skeleton and regions in memory stand in for its files,
+/// and `fit`, a fit's JSON report, for its gait file. `progress(done,
+/// total)` is called as each cell finishes; an exception it raises stops
+/// the sweep.
 #[pyfunction]
-#[pyo3(signature = (skel, regions, x, y, *, fix=None, bounds=None, delta_ratio=None,
-    level=0.0, target="tip", steps=100, threads=0, progress=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (request, skel, regions, fit=None, progress=None))]
 fn envelope(
     py: Python<'_>,
+    request: &str,
     skel: PyRef<'_, Skeleton>,
     regions: PyRef<'_, Regions>,
-    x: (String, f64, f64, usize),
-    y: (String, f64, f64, usize),
-    fix: Option<BTreeMap<String, f64>>,
-    bounds: Option<BTreeMap<String, [f64; 2]>>,
-    delta_ratio: Option<f64>,
-    level: f64,
-    target: &str,
-    steps: usize,
-    threads: usize,
+    fit: Option<&str>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Envelope> {
-    let axis = |a: &(String, f64, f64, usize)| format!("{}:{}:{}:{}", a.0, a.1, a.2, a.3);
-    let mut setup = EnvelopeSetup::new(skel.source.clone(), regions.source.clone());
-    setup.x = axis(&x);
-    setup.y = axis(&y);
-    setup.fix = fix.unwrap_or_default();
-    setup.bounds = bounds.unwrap_or_default();
-    setup.delta_ratio = delta_ratio;
-    setup.level = level;
-    setup.target = lib(Target::parse(target))?;
-    setup.steps = steps;
-    let study = lib(Study::from_loaded(
-        &setup,
-        skel.inner.clone(),
-        Vec::new(),
-        regions.inner.clone(),
-        [skel.checksum, regions.checksum],
-    ))?;
+    let mut r: EnvelopeRequest = lib(raygait::request::from_json(request))?;
+    r.fin.skeleton = Some(skel.source.clone());
+    r.limits.regions = Some(regions.source.clone());
+    lib(r.validate())?;
+    let mut at = Place::cwd()
+        .with_skeleton(skel.inner.clone())
+        .with_regions(regions.inner.clone())
+        .with_checksums(skel.checksum, regions.checksum);
+    if let Some(text) = fit {
+        at = at.with_gait(lib(parse_gait(text, std::path::Path::new("<Fit>")))?);
+    }
+    let (study, _) = lib(r.study(&at))?;
     let total = study.config.cells();
     let todo: Vec<usize> = (0..total).collect();
     let finished = AtomicUsize::new(0);
@@ -258,20 +233,12 @@ fn envelope(
             }
         })
     };
-    let cells = py.detach(|| study.compute(&todo, threads, &done));
+    let cells = py.detach(|| study.compute(&todo, r.threads, &done));
     if let Some(e) = raised.take() {
         return Err(e);
     }
-    let config = study.config.clone();
     Ok(Envelope {
-        inner: LibEnvelope {
-            format: FORMAT.into(),
-            version: VERSION,
-            fingerprint: config.fingerprint(),
-            config,
-            shard: None,
-            cells: lib(cells)?,
-        },
+        inner: LibEnvelope::new(study.config.clone(), None, lib(cells)?),
     })
 }
 

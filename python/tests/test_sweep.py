@@ -78,8 +78,9 @@ def test_envelope_query_errors(swept):
     assert str(e.value) == cli_error("envelope", "query", str(file), "--nc", "5", "--ns", "0.2")
     with pytest.raises(rg.Error, match="not an axis"):
         env.query(delta_deg=0.5, nc=0.2)
-    with pytest.raises(rg.Error, match="give a point"):
+    with pytest.raises(rg.Error) as e:
         env.query(nc=0.2)
+    assert str(e.value) == cli_error("envelope", "query", str(file), "--nc", "0.2")
 
 
 def test_envelope_progress_runs_on_worker_threads_without_the_gil(fin):
