@@ -23,7 +23,7 @@
 //! and region set, and the queries of a finished envelope (`query.rs`); the
 //! envelope file, its checkpoint and shard files are `crate::io::envelope`,
 //! and the run with checkpoint, resume and shards is
-//! `crate::studies::envelope`.
+//! `crate::request::envelope::sweep`.
 
 mod check;
 mod grid;
