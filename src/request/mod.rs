@@ -12,9 +12,10 @@
 //!
 //! Shared pieces are types of their own, flattened into every request
 //! that takes them: the fin ([`Fin`]), the limits ([`LimitsSpec`]), the
-//! gait ([`GaitSpec`]), the flow ([`FlowSpec`]) and the report folder
-//! ([`Report`]). Paths resolve against a [`Place`]: the working folder on
-//! the command line and in Python, the problem file's folder in a problem.
+//! gait ([`GaitSpec`]), the flow ([`FlowSpec`]), the report folder
+//! ([`Report`]) and a grid axis ([`GridAxis`]). Paths resolve against a
+//! [`Place`]: the working folder on the command line and in Python, the
+//! problem file's folder in a problem.
 //!
 //! May use: every layer beneath it (`io`, `plot`, `analysis` and below).
 //! `studies` and the CLI sit above it.
