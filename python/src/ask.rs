@@ -10,12 +10,15 @@ use crate::fin::{Regions, Skeleton};
 use crate::lib;
 use crate::track::Track;
 use pyo3::prelude::*;
+use raygait::request::envelope::query::EnvelopeQueryRequest;
+use raygait::request::envelope::EnvelopeRequest;
 use raygait::request::fit::FitRequest;
 use raygait::request::global::{MorrisRequest, SobolRequest};
 use raygait::request::hydro::HydroRequest;
 use raygait::request::irjp::IrjpRequest;
 use raygait::request::limits::LimitsRequest;
 use raygait::request::maxamp::MaxampRequest;
+use raygait::request::pareto::ParetoRequest;
 use raygait::request::rigidity::RigidityRequest;
 use raygait::request::sensitivity::LocalRequest;
 use raygait::request::simulate::SimulateRequest;
@@ -94,6 +97,8 @@ fn answer(
         LocalRequest::KIND => ask::<LocalRequest>(&request, held),
         SobolRequest::KIND => ask::<SobolRequest>(&request, held),
         MorrisRequest::KIND => ask::<MorrisRequest>(&request, held),
+        EnvelopeQueryRequest::KIND => ask::<EnvelopeQueryRequest>(&request, held),
+        ParetoRequest::KIND => ask::<ParetoRequest>(&request, held),
         other => Err(unknown_kind(other)),
     }))
 }
@@ -114,6 +119,9 @@ fn request_defaults(kind: &str) -> PyResult<String> {
         LocalRequest::KIND => defaults::<LocalRequest>(),
         SobolRequest::KIND => defaults::<SobolRequest>(),
         MorrisRequest::KIND => defaults::<MorrisRequest>(),
+        EnvelopeRequest::KIND => defaults::<EnvelopeRequest>(),
+        EnvelopeQueryRequest::KIND => defaults::<EnvelopeQueryRequest>(),
+        ParetoRequest::KIND => defaults::<ParetoRequest>(),
         other => Err(unknown_kind(other)),
     })
 }

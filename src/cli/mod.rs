@@ -7,7 +7,6 @@
 pub mod deprecated;
 pub mod envelope;
 pub mod fit;
-pub mod gait;
 pub mod hydro;
 pub mod irjp;
 pub mod limits;
@@ -17,7 +16,6 @@ pub mod rigidity;
 pub mod sensitivity;
 pub mod simulate;
 pub mod skeleton;
-pub mod space;
 pub mod track;
 
 use std::path::{Component, Path, PathBuf};
@@ -49,6 +47,7 @@ pub fn run_problem(
         raygait::studies::problem::Problem::Envelope(_) => "cells",
         raygait::studies::problem::Problem::Calibrate(_) => "samples",
         raygait::studies::problem::Problem::Coverage(_) => "replicates",
+        raygait::studies::problem::Problem::Pareto(_) => "solves",
         _ => "evaluations",
     };
     let lines = progress::with_bar(unit, |p| {

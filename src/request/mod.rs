@@ -12,13 +12,15 @@
 //!
 //! Shared pieces are types of their own, flattened into every request
 //! that takes them: the fin ([`Fin`]), the limits ([`LimitsSpec`]), the
-//! gait ([`GaitSpec`]), the flow ([`FlowSpec`]) and the report folder
-//! ([`Report`]). Paths resolve against a [`Place`]: the working folder on
-//! the command line and in Python, the problem file's folder in a problem.
+//! gait ([`GaitSpec`]), the flow ([`FlowSpec`]), the report folder
+//! ([`Report`]) and a grid axis ([`GridAxis`]). Paths resolve against a
+//! [`Place`]: the working folder on the command line and in Python, the
+//! problem file's folder in a problem.
 //!
 //! May use: every layer beneath it (`io`, `plot`, `analysis` and below).
 //! `studies` and the CLI sit above it.
 
+mod axis;
 mod keys;
 mod lists;
 mod pieces;
@@ -36,12 +38,17 @@ pub mod simulate;
 pub mod skeleton_synth;
 pub mod track_synth;
 
+pub mod envelope;
+pub mod pareto;
+
 pub use keys::{allowed_keys, from_json, from_toml, Unknown};
 pub use lists::{space_spec, Assign, Bound};
 pub use pieces::{
     parse_pair, DlcSpec, Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report,
 };
 pub use place::Place;
+
+pub use axis::GridAxis;
 
 use crate::error::Result;
 use crate::solvers::progress::OnProgress;

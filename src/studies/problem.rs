@@ -5,7 +5,6 @@
 //! (default `out/<problem name>` beside the problem's folder's parent), each
 //! written atomically.
 
-use crate::analysis::envelope::{EnvelopeSetup, Study};
 use crate::error::{toml_error, Error, InputError, Result};
 use crate::request::global::{MorrisRequest, SobolRequest};
 use crate::request::sensitivity::LocalRequest;
@@ -14,7 +13,8 @@ use crate::request::{
     Answer, Place, Request,
 };
 use crate::request::{
-    irjp::IrjpRequest, limits::LimitsRequest, rigidity::RigidityRequest,
+    envelope::query::EnvelopeQueryRequest, envelope::EnvelopeRequest, irjp::IrjpRequest,
+    limits::LimitsRequest, pareto::ParetoRequest, rigidity::RigidityRequest,
     skeleton_synth::SkeletonSynthRequest, track_synth::TrackSynthRequest,
 };
 use crate::solvers::progress::{quiet, OnProgress};
@@ -67,8 +67,10 @@ pub enum Problem {
     /// The largest feasible amplitude (read by [`crate::request::from_toml`]).
     #[serde(skip)]
     Maxamp(Box<MaxampRequest>),
-    /// An envelope over a grid of two gait inputs (see [`crate::analysis::envelope`]).
-    Envelope(EnvelopeSetup),
+    /// An envelope over a grid of two gait inputs (read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Envelope(Box<EnvelopeRequest>),
     /// The paper's planform perturbation (`studies::TransplantProblem`).
     Transplant(crate::studies::transplant::TransplantProblem),
     /// Gait inputs fitted to a tracked fin edge (read by
@@ -81,6 +83,13 @@ pub enum Problem {
     Calibrate(crate::studies::calibrate::CalibrateProblem),
     /// The Monte Carlo coverage of the fit's intervals (`studies::coverage`).
     Coverage(Box<crate::studies::coverage::CoverageProblem>),
+    /// Answers from a saved envelope (read by [`crate::request::from_toml`]).
+    #[serde(skip)]
+    EnvelopeQuery(EnvelopeQueryRequest),
+    /// The Pareto front of thrust against efficiency (read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Pareto(Box<ParetoRequest>),
 }
 
 /// A problem file read from disk, with its folder for relative paths.
@@ -114,6 +123,9 @@ pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
         Some(LocalRequest::KIND) => Problem::Sensitivity(request::from_toml(text, file)?),
         Some(SobolRequest::KIND) => Problem::Sobol(request::from_toml(text, file)?),
         Some(MorrisRequest::KIND) => Problem::Morris(request::from_toml(text, file)?),
+        Some(EnvelopeRequest::KIND) => Problem::Envelope(Box::new(request::from_toml(text, file)?)),
+        Some(EnvelopeQueryRequest::KIND) => Problem::EnvelopeQuery(request::from_toml(text, file)?),
+        Some(ParetoRequest::KIND) => Problem::Pareto(Box::new(request::from_toml(text, file)?)),
         _ => toml::from_str(text).map_err(|e| toml_error(text, file, &e))?,
     };
     Ok(LoadedProblem {
@@ -154,12 +166,14 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::SkeletonSynth(r) => run_request(lp, r, progress),
         Problem::TrackSynth(r) => run_request(lp, r, progress),
         Problem::Maxamp(r) => run_request(lp, r.as_ref(), progress),
-        Problem::Envelope(p) => run_envelope(lp, p, progress),
+        Problem::Envelope(r) => run_request(lp, r.as_ref(), progress),
         Problem::Transplant(p) => run_transplant(lp, p),
         Problem::Fit(r) => run_request(lp, r.as_ref(), progress),
         Problem::Findings(p) => crate::studies::findings::run_findings(&lp.file, p).map(|(_, l)| l),
         Problem::Calibrate(p) => crate::studies::calibrate::run_calibrate(&lp.file, p, progress),
         Problem::Coverage(p) => crate::studies::coverage::run_coverage(&lp.file, p, progress),
+        Problem::EnvelopeQuery(r) => run_request(lp, r, progress),
+        Problem::Pareto(r) => run_request(lp, r.as_ref(), progress),
     }
 }
 
@@ -182,6 +196,9 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
         Problem::Sensitivity(r) => request_json(lp, r),
         Problem::Sobol(r) => request_json(lp, r),
         Problem::Morris(r) => request_json(lp, r),
+        Problem::Envelope(r) => request_json(lp, r.as_ref()),
+        Problem::EnvelopeQuery(r) => request_json(lp, r),
+        Problem::Pareto(r) => request_json(lp, r.as_ref()),
         Problem::Findings(p) => {
             let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
             Ok((crate::studies::experiments::json(&report)?, Vec::new()))
@@ -191,7 +208,7 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
             None,
             InputError::other(
                 None,
-                "`run --json` prints the report of the request kinds (simulate, hydro, fit, maxamp, limits, rigidity, irjp, skeleton_synth, track_synth, sensitivity, sobol, morris) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
+                "`run --json` prints the report of the request kinds (simulate, hydro, fit, maxamp, limits, rigidity, irjp, skeleton_synth, track_synth, sensitivity, sobol, morris, envelope, envelope_query, pareto) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
             ),
         )),
     }
@@ -213,38 +230,6 @@ fn run_transplant(
         oracle.as_ref(),
         &dir,
     )?;
-    Ok(lines)
-}
-
-fn run_envelope(
-    lp: &LoadedProblem,
-    p: &EnvelopeSetup,
-    progress: OnProgress<'_>,
-) -> Result<Vec<String>> {
-    lp.file.existing("skeleton", &p.skeleton)?;
-    lp.file.existing("regions", &p.regions)?;
-    let base = lp.file.path.parent().unwrap_or(Path::new("."));
-    let study = Study::new(p, base)?;
-    let dir = lp.file.output_dir(&p.output_dir);
-    let outcome = crate::studies::envelope::run(&study, &dir, None, 0, progress)?;
-    let mut lines = study.warnings.clone();
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
-    lines.extend(outcome.notes);
-    let c = &outcome.envelope.config;
-    lines.push(format!(
-        "envelope: {} x {} cells over {} x {}; {} computed, {} resumed from the checkpoint",
-        c.x.n,
-        c.y.n,
-        c.x.param.name(),
-        c.y.param.name(),
-        outcome.computed,
-        outcome.resumed
-    ));
-    for w in &outcome.written {
-        lines.push(format!("wrote {}", w.display()));
-    }
     Ok(lines)
 }
 

@@ -39,12 +39,12 @@ pub(crate) fn unshipped(name: &str) -> (PathBuf, PathBuf) {
     (dir, skel)
 }
 
-fn json(text: &str) -> serde_json::Value {
+pub(crate) fn json(text: &str) -> serde_json::Value {
     serde_json::from_str(text).unwrap_or_else(|e| panic!("{e}: {text}"))
 }
 
 /// The answer of the library's request read from the problem text.
-fn library<R: Request>(problem: &Path) -> serde_json::Value {
+pub(crate) fn library<R: Request>(problem: &Path) -> serde_json::Value {
     let text = std::fs::read_to_string(problem).expect("problem");
     let r: R = from_toml(&text, problem).unwrap_or_else(|e| panic!("{e}"));
     let outcome = request::answer(
@@ -350,7 +350,7 @@ fn clap_defaults_are_the_request_defaults() {
 }
 
 /// The long flags of request `R` in snake_case, and its problem keys, sorted.
-fn flags_and_keys<R: Request + clap::Args>() -> (Vec<String>, Vec<String>) {
+pub(crate) fn flags_and_keys<R: Request + clap::Args>() -> (Vec<String>, Vec<String>) {
     let mut flags: Vec<String> = <Flags<R> as clap::CommandFactory>::command()
         .get_arguments()
         .filter_map(|a| a.get_long().map(|l| l.replace('-', "_")))

@@ -11,6 +11,7 @@ mod deprecated;
 mod docs;
 mod domain;
 mod doors;
+mod doors_envelope;
 mod doors_sensitivity;
 mod doors_skeleton;
 mod envelope;
