@@ -197,3 +197,55 @@ pub fn space_spec(
     }
     Ok(spec)
 }
+
+/// The gait space a search runs over: fixed inputs, bounds, inputs freed
+/// beyond theta_max, Nc and Ns, and delta tied to theta_max (the keys and
+/// flags of `maxamp` and `hydro pareto`).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, Deserialize, clap::Args)]
+#[serde(default)]
+pub struct SpaceArgs {
+    /// Fixed inputs, e.g. `nc=0.2,ns=0.1` (names theta_max, nc, ns, delta,
+    /// phase, or theta_max_deg, delta_deg; theta_max and delta in degrees,
+    /// phase in cycles). Unless fixed or freed, delta is 0.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Assign::lenient)]
+    #[serde(with = "assign_map")]
+    pub fix: Vec<Assign>,
+    /// Bounds of free inputs, e.g. `theta_max=0:5,nc=0:1.5` (names and
+    /// units as --fix). Unless given: theta_max 0:10, nc 0:2.5, ns -1:1,
+    /// delta -10:10 (as fit).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Bound::lenient)]
+    #[serde(with = "bound_map")]
+    pub bounds: Vec<Bound>,
+    /// Inputs to free beyond theta_max, nc, ns (e.g. `delta`).
+    #[arg(long, value_delimiter = ',')]
+    pub free: Vec<String>,
+    /// Tie delta to theta_max: delta = RATIO * theta_max (a fixed up:down
+    /// flap ratio (1 + RATIO)/(1 - RATIO)).
+    #[arg(long, allow_hyphen_values = true)]
+    pub delta_ratio: Option<f64>,
+}
+
+impl SpaceArgs {
+    /// Whether any input is fixed, freed or tied (bounds aside).
+    pub fn shapes_the_gait(&self) -> bool {
+        !self.fix.is_empty() || !self.free.is_empty() || self.delta_ratio.is_some()
+    }
+
+    /// Refuses a malformed or non-finite entry.
+    pub fn check_entries(&self) -> crate::error::Result<()> {
+        self.fix.iter().try_for_each(Assign::check)?;
+        self.bounds.iter().try_for_each(Bound::check)
+    }
+
+    /// Refuses a malformed or non-finite entry, and a space that cannot be
+    /// built.
+    pub fn validate(&self) -> crate::error::Result<()> {
+        self.check_entries()?;
+        self.spec()?.space().map(|_| ())
+    }
+
+    /// The space's [`SpaceSpec`](crate::analysis::space::SpaceSpec).
+    pub fn spec(&self) -> crate::error::Result<crate::analysis::space::SpaceSpec> {
+        space_spec(&self.fix, &self.bounds, &self.free, self.delta_ratio)
+    }
+}

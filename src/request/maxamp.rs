@@ -3,7 +3,7 @@
 //! that gait's flap can be; with a confidence, the largest flap that holds
 //! with at least that probability.
 
-use super::lists::{assign_map, bound_map, Assign, Bound};
+use super::lists::{Assign, SpaceArgs};
 use super::{
     space_spec, Answer, Fin, FlowSpec, GaitRef, LimitsSpec, Outcome, Place, Report, Request,
     Unknown,
@@ -56,25 +56,10 @@ pub struct MaxampRequest {
     /// larger its flap can be.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["fix", "free", "delta_ratio"])]
     pub gait: Option<GaitRef>,
-    /// Fixed inputs, e.g. `nc=0.2,ns=0.1` (names theta_max, nc, ns, delta,
-    /// phase, or theta_max_deg, delta_deg; theta_max and delta in degrees,
-    /// phase in cycles). Unless fixed or freed, delta is 0.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Assign::lenient)]
-    #[serde(with = "assign_map")]
-    pub fix: Vec<Assign>,
-    /// Bounds of free inputs, e.g. `theta_max=0:5,nc=0:1.5` (names and
-    /// units as --fix). Unless given: theta_max 0:10, nc 0:2.5, ns -1:1,
-    /// delta -10:10 (as fit).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Bound::lenient)]
-    #[serde(with = "bound_map")]
-    pub bounds: Vec<Bound>,
-    /// Inputs to free beyond theta_max, nc, ns (e.g. `delta`).
-    #[arg(long, value_delimiter = ',')]
-    pub free: Vec<String>,
-    /// Tie delta to theta_max: delta = RATIO * theta_max (a fixed up:down
-    /// flap ratio (1 + RATIO)/(1 - RATIO)).
-    #[arg(long, allow_hyphen_values = true)]
-    pub delta_ratio: Option<f64>,
+    /// The gait space searched.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub space: SpaceArgs,
     /// Confidence P (0 < P < 1): the largest amplitude whose probability
     /// that every link holds is at least P, each region's failure strain
     /// Normal(mean, SD) and, when --gait is a `fit --json` file with
@@ -113,10 +98,7 @@ impl Default for MaxampRequest {
             objective: Objective::default().name().into(),
             flow: FlowSpec::default(),
             gait: None,
-            fix: Vec::new(),
-            bounds: Vec::new(),
-            free: Vec::new(),
-            delta_ratio: None,
+            space: SpaceArgs::default(),
             confidence: None,
             steps: MaxAmpSettings::default().steps,
             reference: None,
@@ -208,16 +190,14 @@ impl MaxampRequest {
             Some(g) => {
                 let fix = [("nc", g.nc), ("ns", g.ns), ("phase", g.phase)]
                     .map(|(name, value)| Assign::new(name, value));
-                space_spec(&fix, &self.bounds, &[], Some(delta_ratio(g)?))
+                space_spec(&fix, &self.space.bounds, &[], Some(delta_ratio(g)?))
             }
-            None => space_spec(&self.fix, &self.bounds, &self.free, self.delta_ratio),
+            None => self.space.spec(),
         }
     }
 
     fn check_combinations(&self) -> Result<()> {
-        let space_given =
-            !self.fix.is_empty() || !self.free.is_empty() || self.delta_ratio.is_some();
-        if self.gait.is_some() && space_given {
+        if self.gait.is_some() && self.space.shapes_the_gait() {
             return Err(Error::setting(
                 "gait",
                 "a gait fixes Nc, Ns, the phase and the up:down ratio: give it without fix, free or delta_ratio",
@@ -230,7 +210,7 @@ impl MaxampRequest {
             ));
         }
         if let Some(p) = self.confidence {
-            if self.limits.level != 0.0 || !self.free.is_empty() {
+            if self.limits.level != 0.0 || !self.space.free.is_empty() {
                 return Err(Error::setting(
                     "confidence",
                     "a confidence replaces the level and searches theta_max alone: give it without level or free",
@@ -382,12 +362,7 @@ impl Request for MaxampRequest {
         self.limits.validate()?;
         Target::parse(&self.target)?;
         Objective::parse(&self.objective)?;
-        for a in &self.fix {
-            a.check()?;
-        }
-        for b in &self.bounds {
-            b.check()?;
-        }
+        self.space.check_entries()?;
         self.check_combinations()?;
         if let Some(GaitRef::Inline(g)) = &self.gait {
             delta_ratio(g)?;

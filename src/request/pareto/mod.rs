@@ -6,9 +6,8 @@
 
 pub mod report;
 
-use super::lists::{assign_map, bound_map, Assign, Bound};
 use super::{
-    space_spec, Answer, Fin, FlowSpec, LimitsSpec, Outcome, Place, Report, Request, Unknown,
+    Answer, Fin, FlowSpec, LimitsSpec, Outcome, Place, Report, Request, SpaceArgs, Unknown,
 };
 use crate::analysis::maxamp::{pareto_front, MaxAmpSettings, Model, Target};
 use crate::error::Result;
@@ -33,21 +32,10 @@ pub struct ParetoRequest {
     #[command(flatten)]
     #[serde(flatten)]
     pub flow: FlowSpec,
-    /// Fixed inputs, e.g. `theta_max=1.45` (names and units as maxamp
-    /// --fix). Unless fixed or freed, delta is 0.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Assign::lenient)]
-    #[serde(with = "assign_map")]
-    pub fix: Vec<Assign>,
-    /// Bounds of free inputs, e.g. `nc=0:1` (as maxamp --bounds).
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Bound::lenient)]
-    #[serde(with = "bound_map")]
-    pub bounds: Vec<Bound>,
-    /// Inputs to free beyond theta_max, nc, ns (e.g. `delta`).
-    #[arg(long, value_delimiter = ',')]
-    pub free: Vec<String>,
-    /// Tie delta to theta_max: delta = RATIO * theta_max.
-    #[arg(long, allow_hyphen_values = true)]
-    pub delta_ratio: Option<f64>,
+    /// The gait space searched.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub space: SpaceArgs,
     /// Solves along the front (>= 2): the largest thrust, the best
     /// efficiency, and efficiency at thrust floors evenly between them.
     #[arg(long, default_value_t = 9)]
@@ -71,10 +59,7 @@ impl Default for ParetoRequest {
             fin: Fin::default(),
             limits: LimitsSpec::default(),
             flow: FlowSpec::default(),
-            fix: Vec::new(),
-            bounds: Vec::new(),
-            free: Vec::new(),
-            delta_ratio: None,
+            space: SpaceArgs::default(),
             points: 9,
             steps: MaxAmpSettings::default().steps,
             report: Report::default(),
@@ -104,13 +89,7 @@ impl Request for ParetoRequest {
     fn validate(&self) -> Result<()> {
         self.limits.validate()?;
         self.flow.required()?;
-        for a in &self.fix {
-            a.check()?;
-        }
-        for b in &self.bounds {
-            b.check()?;
-        }
-        space_spec(&self.fix, &self.bounds, &self.free, self.delta_ratio)?.space()?;
+        self.space.validate()?;
         crate::model::limits::check_count("steps", self.steps, crate::model::limits::MAX_STEPS)
     }
 
@@ -120,7 +99,7 @@ impl Request for ParetoRequest {
         let set = at.required_regions(&self.limits)?;
         let limits = self.limits.limits(&skel, &set)?;
         let model = Model::new(&skel, &limits, Target::Tip)?;
-        let space = space_spec(&self.fix, &self.bounds, &self.free, self.delta_ratio)?.space()?;
+        let space = self.space.spec()?.space()?;
         let settings = MaxAmpSettings {
             steps: self.steps,
             ..MaxAmpSettings::default()
