@@ -28,7 +28,9 @@ fn bench(c: &mut Criterion) {
     });
     let out = std::env::temp_dir().join(format!("raygait-bench-envelope-{}", std::process::id()));
     g.bench_function("cownose 41x21 run with outputs", |b| {
-        b.iter(|| envelope::run(black_box(&study), &out, None, 0, &|_, _| {}).expect("run"))
+        b.iter(|| {
+            envelope::run(black_box(&study), &out, None, 0, &|_, _| {}, &|| Ok(())).expect("run")
+        })
     });
     g.finish();
     let _ = std::fs::remove_dir_all(&out);

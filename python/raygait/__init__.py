@@ -33,6 +33,17 @@ from ._raygait import (
     verdict,
 )
 from . import _raygait
+from ._answer import (
+    Answer,
+    PathLike,
+    _ask,
+    _count,
+    _gait_keys,
+    _held_fit,
+    _path,
+    _paths,
+)
+from ._synth import skeleton_synth, track_synth
 
 __all__ = [
     "Answer",
@@ -60,13 +71,12 @@ __all__ = [
     "rigidity",
     "sensitivity_local",
     "simulate",
+    "skeleton_synth",
     "sobol",
     "track_dataframe",
+    "track_synth",
     "verdict",
 ]
-
-PathLike = Union[str, "os.PathLike[str]"]
-
 
 def _space_name(name: str) -> str:
     """The library's name of a gait input: ``delta_deg`` -> ``delta``."""
@@ -226,15 +236,6 @@ def fit(
     return _raygait.fit(json.dumps(request), skel, read_track(track), regions, progress)
 
 
-def _count(name: str, value: int) -> int:
-    """A count the request takes, refused here when negative (not an
-    OverflowError deep in the bindings)."""
-    n = int(value)
-    if n < 0:
-        raise Error(f"{name}: {n} is negative")
-    return n
-
-
 def maxamp(
     skel: Skeleton,
     regions: Regions,
@@ -315,6 +316,8 @@ def envelope(
     scan_step: float = 0.25,
     theta_tol: float = 1e-4,
     threads: int = 0,
+    out: Optional[PathLike] = None,
+    shard: Optional[str] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Envelope:
     """The largest feasible theta_max over a grid of two inputs, as
@@ -329,10 +332,17 @@ def envelope(
     ``frequency_hz``, ``thrust``, ``efficiency`` or ``thrust-per-power``
     (each cell's best value within its limits). ``species`` marks a Table 1
     gait and ``contour_theta_max`` sets the figure's contour, as the CLI's
-    flags do. ``threads`` = 0 uses every core. ``progress(done, total)`` is
-    called as each cell finishes; an exception it raises stops the sweep and
-    is raised here. ``to_dict()`` is what the CLI's ``envelope.json`` holds
-    (and ``raygait envelope ... --json`` prints).
+    flags do. ``threads`` = 0 uses every core. Without ``out`` the sweep
+    runs in memory and writes nothing; ``out`` is a folder for the
+    command's files (``envelope.json``, ``.csv``, ``.svg``, ``.png``),
+    checkpointed as the command does, so a stopped sweep resumes there.
+    ``shard="I/N"`` (with ``out``) computes one slice of the cells into
+    ``envelope.shard-I-of-N.json``, which ``raygait envelope merge`` joins.
+    ``progress(done, total)`` is called as each cell finishes; an exception
+    it raises stops the sweep and is raised here. ``to_dict()`` is what the
+    CLI's ``envelope.json`` holds (a shard's file, with ``shard``), and
+    ``raygait envelope ... --json`` prints; ``notes`` the command's report
+    lines (``wrote PATH``).
     """
     request = {
         "x": _axis(x),
@@ -353,6 +363,8 @@ def envelope(
         "scan_step": float(scan_step),
         "theta_tol": float(theta_tol),
         "threads": _count("threads", threads),
+        "out": _path(out),
+        "shard": shard,
     }
     held = None
     if isinstance(gait, Fit):
@@ -400,62 +412,6 @@ def pareto(
         "steps": _count("steps", steps),
     }
     return _ask("pareto", request, skel, regions)
-
-
-class Answer:
-    """The answer to one question, as the command prints it with ``--json``.
-
-    ``to_dict()`` is that JSON object (equal to the CLI's ``--json``);
-    keys are also read as items (``answer["thrust_n"]``). ``notes`` holds
-    the run's report lines (``warning: ...``, ``wrote PATH``).
-    """
-
-    def __init__(self, kind: str, answer: dict, notes: Sequence[str]):
-        self.kind = kind
-        self._answer = answer
-        self.notes = list(notes)
-
-    def to_dict(self) -> dict:
-        """The answer as plain Python objects (a fresh copy)."""
-        return json.loads(json.dumps(self._answer))
-
-    def __getitem__(self, key: str) -> Any:
-        return self._answer[key]
-
-    def keys(self):
-        """The answer's keys, in the CLI's order."""
-        return self._answer.keys()
-
-    def __repr__(self) -> str:
-        shown = ", ".join(f"{k}={v!r}" for k, v in list(self._answer.items())[:4]
-                          if not isinstance(v, (dict, list)))
-        return f"<raygait {self.kind} answer: {shown}>"
-
-
-def _gait_keys(gait: Union[Fit, Gait, Mapping[str, float], PathLike]) -> dict:
-    """The request's gait keys of a Fit (held in memory, see
-    :func:`_held_fit`), a Gait, a mapping of the gait keys, or a gait
-    file's path (a ``fit --json`` output)."""
-    if isinstance(gait, Fit):
-        return {"gait": "<Fit>"}
-    if isinstance(gait, Gait):
-        return {"gait": gait.to_dict()}
-    if isinstance(gait, Mapping):
-        return {"gait": dict(gait)}
-    return {"gait": os.fspath(gait)}
-
-
-def _held_fit(gait: Any) -> Optional[str]:
-    """A Fit's report as JSON, which stands in for its gait file (the gait
-    with its covariance); None for any other gait."""
-    return json.dumps(gait.to_dict()) if isinstance(gait, Fit) else None
-
-
-def _ask(kind: str, request: dict, skel: Optional[Skeleton] = None,
-         regions: Optional[Regions] = None, track: Optional[Track] = None,
-         fit: Optional[str] = None) -> Answer:
-    text, notes = _raygait.answer(kind, json.dumps(request), skel, regions, track, fit)
-    return Answer(kind, json.loads(text), notes)
 
 
 def hydro(
@@ -507,17 +463,6 @@ def feasible_probability(
     """
     request = {**_gait_keys(gait), "steps": _count("steps", steps)}
     return _ask("simulate", request, skel, regions, fit=_held_fit(gait))["feasibility"]
-
-
-def _paths(paths: Union[PathLike, Sequence[PathLike]]) -> list:
-    """One path or several, as the request's list of paths."""
-    if isinstance(paths, (str, os.PathLike)):
-        return [os.fspath(paths)]
-    return [os.fspath(p) for p in paths]
-
-
-def _path(p: Optional[PathLike]) -> Optional[str]:
-    return None if p is None else os.fspath(p)
 
 
 def limits(

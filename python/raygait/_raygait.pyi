@@ -39,6 +39,9 @@ class Skeleton:
     def warnings(self) -> List[str]:
         """What reading the file flattened or noted."""
     @property
+    def source(self) -> str:
+        """The file it was read from, as given (``<synthetic skeleton>``)."""
+    @property
     def joints(self) -> F64:
         """Rest joints (n_joints, 5): radial, joint, x, y, z (mm)."""
 
@@ -211,6 +214,9 @@ class Envelope:
     @staticmethod
     def load(path: str) -> "Envelope":
         """Reads an envelope file (``envelope.json``)."""
+    @property
+    def notes(self) -> List[str]:
+        """The sweep's report lines (``warning: ...``, ``wrote PATH``)."""
     def to_dict(self) -> Dict[str, Any]:
         """The envelope file's object."""
     def save(self, path: str) -> None:

@@ -22,6 +22,8 @@ use raygait::request::pareto::ParetoRequest;
 use raygait::request::rigidity::RigidityRequest;
 use raygait::request::sensitivity::LocalRequest;
 use raygait::request::simulate::SimulateRequest;
+use raygait::request::skeleton_synth::SkeletonSynthRequest;
+use raygait::request::track_synth::TrackSynthRequest;
 use raygait::request::{self, Place, Request};
 
 /// The inputs in memory that stand in for a request's files.
@@ -99,6 +101,8 @@ fn answer(
         MorrisRequest::KIND => ask::<MorrisRequest>(&request, held),
         EnvelopeQueryRequest::KIND => ask::<EnvelopeQueryRequest>(&request, held),
         ParetoRequest::KIND => ask::<ParetoRequest>(&request, held),
+        SkeletonSynthRequest::KIND => ask::<SkeletonSynthRequest>(&request, held),
+        TrackSynthRequest::KIND => ask::<TrackSynthRequest>(&request, held),
         other => Err(unknown_kind(other)),
     }))
 }
@@ -122,6 +126,8 @@ fn request_defaults(kind: &str) -> PyResult<String> {
         EnvelopeRequest::KIND => defaults::<EnvelopeRequest>(),
         EnvelopeQueryRequest::KIND => defaults::<EnvelopeQueryRequest>(),
         ParetoRequest::KIND => defaults::<ParetoRequest>(),
+        SkeletonSynthRequest::KIND => defaults::<SkeletonSynthRequest>(),
+        TrackSynthRequest::KIND => defaults::<TrackSynthRequest>(),
         other => Err(unknown_kind(other)),
     })
 }

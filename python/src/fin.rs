@@ -125,6 +125,13 @@ impl Skeleton {
         self.inner.links().len()
     }
 
+    /// The file it was read from, as given (`<synthetic skeleton>` for
+    /// `Skeleton.synth`): what a request names as its skeleton.
+    #[getter]
+    fn source(&self) -> String {
+        self.source.to_string_lossy().into_owned()
+    }
+
     /// What reading the file flattened or noted.
     #[getter]
     fn warnings(&self) -> Vec<String> {

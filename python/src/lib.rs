@@ -63,6 +63,11 @@ impl Raised {
         }
     }
 
+    /// Whether an exception is kept.
+    pub(crate) fn is_kept(&self) -> bool {
+        self.0.lock().is_ok_and(|first| first.is_some())
+    }
+
     /// The kept exception, if any.
     pub(crate) fn take(&self) -> Option<PyErr> {
         self.0.lock().ok().and_then(|mut first| first.take())

@@ -15,7 +15,7 @@ use raygait::request::{Place, Request};
 use raygait::solvers::progress::quiet;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The largest feasible flap amplitude and the gait that gives it.
 #[pyclass(module = "raygait", frozen)]
@@ -88,6 +88,8 @@ fn maxamp(
 #[pyclass(module = "raygait", frozen)]
 pub struct Envelope {
     inner: LibEnvelope,
+    /// The sweep's report lines (`warning: ...`, `wrote PATH`).
+    notes: Vec<String>,
 }
 
 /// A grid of cell values as a (ny, nx) float64 array, NaN where unsolved.
@@ -175,7 +177,15 @@ impl Envelope {
     fn load(path: PathBuf) -> PyResult<Envelope> {
         Ok(Envelope {
             inner: lib(LibEnvelope::read(&path))?,
+            notes: Vec::new(),
         })
+    }
+
+    /// The sweep's report lines, as the command prints them on stderr
+    /// (`warning: ...`, `wrote PATH`); empty for an envelope loaded.
+    #[getter]
+    fn notes(&self) -> Vec<String> {
+        self.notes.clone()
     }
 
     /// The envelope as its file (`envelope.json`) holds it.
@@ -193,9 +203,10 @@ impl Envelope {
 /// Sweeps the envelope; called by `raygait.envelope`, which documents it.
 /// `request` is the envelope request as JSON (the keys of `raygait
 /// envelope`); the skeleton and regions in memory stand in for its files,
-/// and `fit`, a fit's JSON report, for its gait file. `progress(done,
+/// and `fit`, a fit's JSON report, for its gait file. With `out` it writes
+/// the command's files (a shard's file with `shard`). `progress(done,
 /// total)` is called as each cell finishes; an exception it raises stops
-/// the sweep.
+/// the sweep (a checkpoint in `out` keeps the cells done).
 #[pyfunction]
 #[pyo3(signature = (request, skel, regions, fit=None, progress=None))]
 fn envelope(
@@ -217,28 +228,34 @@ fn envelope(
     if let Some(text) = fit {
         at = at.with_gait(lib(parse_gait(text, std::path::Path::new("<Fit>")))?);
     }
-    let (study, _) = lib(r.study(&at))?;
-    let total = study.config.cells();
-    let todo: Vec<usize> = (0..total).collect();
-    let finished = AtomicUsize::new(0);
     let raised = Raised::default();
-    let done = |_: &raygait::analysis::envelope::Cell| -> raygait::Result<()> {
-        let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
-        let Some(cb) = &progress else { return Ok(()) };
-        Python::attach(|py| match cb.call1(py, (n, total)) {
-            Ok(_) => Ok(()),
-            Err(e) => {
+    // The counter's first report, before any cell, is not a finished cell.
+    let started = AtomicBool::new(false);
+    let report = |done: usize, total: usize| {
+        let Some(cb) = &progress else { return };
+        if !started.swap(true, Ordering::Relaxed) {
+            return;
+        }
+        Python::attach(|py| {
+            if let Err(e) = cb.call1(py, (done, total)) {
                 raised.keep(e);
-                Err(raygait::Error::setting("progress", "the callback raised"))
             }
-        })
+        });
     };
-    let cells = py.detach(|| study.compute(&todo, r.threads, &done));
+    let go_on = || {
+        if raised.is_kept() {
+            return Err(raygait::Error::setting("progress", "the callback raised"));
+        }
+        Ok(())
+    };
+    let outcome = py.detach(|| r.run_until(&at, &report, &go_on));
     if let Some(e) = raised.take() {
         return Err(e);
     }
+    let outcome = lib(outcome)?;
     Ok(Envelope {
-        inner: LibEnvelope::new(study.config.clone(), None, lib(cells)?),
+        inner: outcome.answer.envelope,
+        notes: outcome.notes,
     })
 }
 

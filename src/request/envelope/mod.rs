@@ -368,11 +368,37 @@ impl Request for EnvelopeRequest {
     }
 
     fn run(&self, at: &Place, progress: OnProgress<'_>) -> Result<Outcome<EnvelopeAnswer>> {
+        self.run_until(at, progress, &|| Ok(()))
+    }
+
+    fn check_pieces(text: &str) -> std::result::Result<(), toml::de::Error> {
+        use super::keys::piece;
+        piece::<Fin>(text)?;
+        piece::<LimitsSpec>(text)?;
+        piece::<Report>(text)
+    }
+
+    fn unknown(&self) -> &Unknown {
+        &self.unknown
+    }
+}
+
+impl EnvelopeRequest {
+    /// [`Request::run`], stopped by the first error `go_on()` returns
+    /// after a finished cell (a caller's cancel, e.g. Python's progress
+    /// callback raising): that error is returned, and with an output
+    /// folder its checkpoint keeps the cells done, so a rerun resumes.
+    pub fn run_until(
+        &self,
+        at: &Place,
+        progress: OnProgress<'_>,
+        go_on: sweep::GoOn<'_>,
+    ) -> Result<Outcome<EnvelopeAnswer>> {
         let (study, mut notes) = self.study(at)?;
         let shard = self.shard()?;
         let answer = match at.output_dir(&self.report.out) {
             Some(dir) => {
-                let outcome = sweep::run(&study, &dir, shard, self.threads, progress)?;
+                let outcome = sweep::run(&study, &dir, shard, self.threads, progress, go_on)?;
                 notes.extend(outcome.notes.iter().map(|n| format!("note: {n}")));
                 notes.extend(curled_warning(&outcome.envelope, study.skel.max_segments()));
                 notes.extend(
@@ -394,7 +420,7 @@ impl Request for EnvelopeRequest {
                 let counter = Counter::resume(0, todo.len(), progress);
                 let cells = study.compute(&todo, self.threads, &|_| {
                     counter.tick();
-                    Ok(())
+                    go_on()
                 })?;
                 let envelope = Envelope::new(study.config.clone(), None, cells);
                 notes.extend(curled_warning(&envelope, study.skel.max_segments()));
@@ -402,16 +428,5 @@ impl Request for EnvelopeRequest {
             }
         };
         Ok(Outcome { answer, notes })
-    }
-
-    fn check_pieces(text: &str) -> std::result::Result<(), toml::de::Error> {
-        use super::keys::piece;
-        piece::<Fin>(text)?;
-        piece::<LimitsSpec>(text)?;
-        piece::<Report>(text)
-    }
-
-    fn unknown(&self) -> &Unknown {
-        &self.unknown
     }
 }

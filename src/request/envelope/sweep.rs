@@ -61,9 +61,13 @@ pub struct RunOutcome {
     pub notes: Vec<String>,
 }
 
+/// A caller's check after each finished cell: an error stops the sweep
+/// there (the checkpoint keeps the cells done, so a rerun resumes).
+pub type GoOn<'a> = &'a (dyn Fn() -> Result<()> + Sync);
+
 /// Computes the envelope of `study` (or one shard) into `out_dir`,
 /// resuming from its checkpoint. `progress(done, total)` is called as
-/// cells finish. A whole envelope writes `envelope.json`, `envelope.csv`,
+/// cells finish, then `go_on()`. A whole envelope writes `envelope.json`, `envelope.csv`,
 /// `envelope.svg` and `envelope.png`; a shard writes its
 /// `envelope.shard-I-of-N.json`.
 pub fn run(
@@ -72,6 +76,7 @@ pub fn run(
     shard: Option<Shard>,
     threads: usize,
     progress: OnProgress<'_>,
+    go_on: GoOn<'_>,
 ) -> Result<RunOutcome> {
     let config = &study.config;
     let fingerprint = config.fingerprint();
@@ -102,7 +107,7 @@ pub fn run(
     let record = |cell: &Cell| -> Result<()> {
         file.append(cell)?;
         counter.tick();
-        Ok(())
+        go_on()
     };
     let fresh = study.compute(&todo, threads, &record)?;
     file.sync()?;
