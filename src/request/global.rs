@@ -1,8 +1,9 @@
 //! `sensitivity sobol` and `sensitivity morris` (problem kinds `sobol` and
 //! `morris`): global sensitivity of one output of the fin model over gait
-//! and IRJP factors, as Sobol indices or Morris elementary effects. What
-//! the two share, the fin model and its factors, is one piece,
-//! [`GlobalSpec`].
+//! and IRJP factors, as Sobol indices or Morris elementary effects. The
+//! two are one request, [`GlobalRequest`], over their [`Estimator`]: the
+//! fin model and its factors ([`GlobalSpec`]), the gait, the limits and
+//! the report folder are read, validated and run once for both.
 
 use super::sensitivity::{default_oracle, finite_pivot, table1_flags, table1_gait};
 use super::simulate::STEPS;
@@ -133,51 +134,6 @@ impl GlobalSpec {
             _ => Err(exactly_one()),
         }
     }
-
-    /// Runs one global study: the fin model built from this spec, the
-    /// gait and the limits; `study` computes the result on it, `files`
-    /// writes it into the report folder of `report` (when there is one).
-    fn run<T: Serialize>(
-        &self,
-        gait: &GaitSpec,
-        limits: &LimitsSpec,
-        report: &Report,
-        at: &Place,
-        study: impl FnOnce(&FinModel, &[Factor]) -> Result<T>,
-        files: impl FnOnce(&GlobalAnswer<T>, &OutputSet) -> Result<()>,
-    ) -> Result<Outcome<GlobalAnswer<T>>> {
-        let factors = parse_ranges(&self.range)?;
-        let spec = FinSpec {
-            base: self.base(at)?,
-            gait: Gait::from(table1_gait(gait).load(at)?.gait),
-            output: self.output,
-            regions: at.regions(limits)?.map(|set| (set, limits.level)),
-            samples: self.steps,
-            pivot: self.pivot,
-        };
-        let mut notes: Vec<String> = domain_warning(&spec, &factors)?
-            .map(|w| format!("warning: {w}"))
-            .into_iter()
-            .collect();
-        let oracle = default_oracle(&spec.gait, spec.samples);
-        let (output, base_gait) = (spec.output, spec.gait.into());
-        let folder = at.output_dir(&report.out);
-        let out = folder.as_deref().map(OutputSet::open).transpose()?;
-        let model = FinModel::new(spec, &factors, Some(oracle.as_ref()))?;
-        let answer = GlobalAnswer {
-            output,
-            output_unit: unit_of(output),
-            base_gait,
-            result: study(&model, &factors)?,
-        };
-        if let (Some(o), Some(dir)) = (out, folder) {
-            files(&answer, &o)?;
-            notes.extend(o.warning_lines());
-            o.commit()?;
-            notes.push(format!("wrote {}", dir.display()));
-        }
-        Ok(Outcome { answer, notes })
-    }
 }
 
 fn exactly_one() -> Error {
@@ -207,12 +163,44 @@ fn domain_warning(spec: &FinSpec, factors: &[Factor]) -> Result<Option<String>> 
     })
 }
 
-/// Sobol first-order and total indices of one output, with bootstrap
-/// intervals.
+/// A global study's estimator: its settings (flags and keys of their
+/// own), the result it computes on the fin model and the files it writes.
+pub trait Estimator:
+    Serialize
+    + serde::de::DeserializeOwned
+    + Default
+    + Clone
+    + PartialEq
+    + std::fmt::Debug
+    + clap::Args
+    + clap::FromArgMatches
+{
+    /// The problem-file `kind`.
+    const KIND: &'static str;
+    /// What it computes.
+    type Result: Serialize;
+
+    /// Refuses settings the estimator cannot run with.
+    fn validate(&self) -> Result<()>;
+
+    /// The result of the study of `model` over `factors`.
+    fn estimate(
+        &self,
+        model: &FinModel,
+        factors: &[Factor],
+        progress: OnProgress<'_>,
+    ) -> Result<Self::Result>;
+
+    /// Writes the answer's files (its JSON, table and figure) into `out`.
+    fn files(answer: &GlobalAnswer<Self::Result>, out: &OutputSet) -> Result<()>;
+}
+
+/// A global study of one output: the fin model and its factors, the base
+/// gait, the limits, the estimator `E` and the report folder.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, clap::Args)]
-#[serde(default)]
+#[serde(default, bound = "")]
 #[command(mut_args(table1_flags))]
-pub struct SobolRequest {
+pub struct GlobalRequest<E: Estimator> {
     /// The fin model and its factors.
     #[command(flatten)]
     #[serde(flatten)]
@@ -226,6 +214,108 @@ pub struct SobolRequest {
     #[command(flatten)]
     #[serde(flatten)]
     pub limits: LimitsSpec,
+    /// The estimator's settings.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub estimator: E,
+    /// The report folder (`<kind>.json`, `<kind>.csv` and
+    /// `<kind>.svg/png`) and title.
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub report: Report,
+    #[arg(skip)]
+    #[serde(flatten, skip_serializing)]
+    pub(crate) unknown: Unknown,
+}
+
+impl<E: Estimator> Default for GlobalRequest<E> {
+    fn default() -> Self {
+        GlobalRequest {
+            global: GlobalSpec::default(),
+            gait: GaitSpec::default(),
+            limits: LimitsSpec::default(),
+            estimator: E::default(),
+            report: Report::default(),
+            unknown: Unknown::default(),
+        }
+    }
+}
+
+impl<E: Estimator> Request for GlobalRequest<E>
+where
+    GlobalAnswer<E::Result>: Answer,
+{
+    const KIND: &'static str = E::KIND;
+    type Answer = GlobalAnswer<E::Result>;
+
+    fn validate(&self) -> Result<()> {
+        self.global.validate()?;
+        table1_gait(&self.gait).validate()?;
+        self.limits.validate()?;
+        self.estimator.validate()
+    }
+
+    /// The fin model built from the spec, the gait and the limits; the
+    /// estimator's result on it, and its files in the report folder (when
+    /// there is one).
+    fn run(&self, at: &Place, progress: OnProgress<'_>) -> Result<Outcome<Self::Answer>> {
+        let factors = parse_ranges(&self.global.range)?;
+        let spec = FinSpec {
+            base: self.global.base(at)?,
+            gait: Gait::from(table1_gait(&self.gait).load(at)?.gait),
+            output: self.global.output,
+            regions: at.regions(&self.limits)?.map(|set| (set, self.limits.level)),
+            samples: self.global.steps,
+            pivot: self.global.pivot,
+        };
+        let mut notes: Vec<String> = domain_warning(&spec, &factors)?
+            .map(|w| format!("warning: {w}"))
+            .into_iter()
+            .collect();
+        let oracle = default_oracle(&spec.gait, spec.samples);
+        let (output, base_gait) = (spec.output, spec.gait.into());
+        let folder = at.output_dir(&self.report.out);
+        let out = folder.as_deref().map(OutputSet::open).transpose()?;
+        let model = FinModel::new(spec, &factors, Some(oracle.as_ref()))?;
+        let answer = GlobalAnswer {
+            output,
+            output_unit: unit_of(output),
+            base_gait,
+            result: self.estimator.estimate(&model, &factors, progress)?,
+        };
+        if let (Some(o), Some(dir)) = (out, folder) {
+            E::files(&answer, &o)?;
+            notes.extend(o.warning_lines());
+            o.commit()?;
+            notes.push(format!("wrote {}", dir.display()));
+        }
+        Ok(Outcome { answer, notes })
+    }
+
+    fn check_pieces(text: &str) -> std::result::Result<(), toml::de::Error> {
+        use super::keys::piece;
+        piece::<GlobalSpec>(text)?;
+        piece::<GaitSpec>(text)?;
+        piece::<LimitsSpec>(text)?;
+        piece::<Report>(text)
+    }
+
+    fn unknown(&self) -> &Unknown {
+        &self.unknown
+    }
+}
+
+/// Sobol first-order and total indices of one output, with bootstrap
+/// intervals.
+pub type SobolRequest = GlobalRequest<Sobol>;
+
+/// Morris elementary effects (mu*, sigma) of one output.
+pub type MorrisRequest = GlobalRequest<Morris>;
+
+/// The Sobol estimator's settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, clap::Args)]
+#[serde(default)]
+pub struct Sobol {
     /// Base samples N (evaluations N (k + 2)); a power of two.
     #[arg(long, default_value_t = SobolSettings::default().samples)]
     pub samples: usize,
@@ -238,34 +328,21 @@ pub struct SobolRequest {
     /// Bootstrap seed.
     #[arg(long, default_value_t = SobolSettings::default().seed)]
     pub seed: u64,
-    /// The report folder (sobol.json, sobol.csv and sobol.svg/png) and
-    /// title.
-    #[command(flatten)]
-    #[serde(flatten)]
-    pub report: Report,
-    #[arg(skip)]
-    #[serde(flatten, skip_serializing)]
-    pub(crate) unknown: Unknown,
 }
 
-impl Default for SobolRequest {
+impl Default for Sobol {
     fn default() -> Self {
         let s = SobolSettings::default();
-        SobolRequest {
-            global: GlobalSpec::default(),
-            gait: GaitSpec::default(),
-            limits: LimitsSpec::default(),
+        Sobol {
             samples: s.samples,
             bootstrap: s.bootstrap,
             confidence: s.confidence,
             seed: s.seed,
-            report: Report::default(),
-            unknown: Unknown::default(),
         }
     }
 }
 
-impl SobolRequest {
+impl Sobol {
     fn settings(&self) -> SobolSettings {
         SobolSettings {
             samples: self.samples,
@@ -273,6 +350,36 @@ impl SobolRequest {
             confidence: self.confidence,
             seed: self.seed,
         }
+    }
+}
+
+impl Estimator for Sobol {
+    const KIND: &'static str = "sobol";
+    type Result = SobolResult;
+
+    fn validate(&self) -> Result<()> {
+        self.settings().validate()
+    }
+
+    fn estimate(
+        &self,
+        model: &FinModel,
+        factors: &[Factor],
+        progress: OnProgress<'_>,
+    ) -> Result<SobolResult> {
+        sobol_indices(factors, &self.settings(), |x| model.eval(x), progress)
+    }
+
+    fn files(answer: &GlobalAnswer<SobolResult>, out: &OutputSet) -> Result<()> {
+        let result = &answer.result;
+        out.write("sobol.json", super::to_json(answer)?.as_bytes())?;
+        out.write("sobol.csv", sobol_csv(result).as_bytes())?;
+        let fig = SobolFigure {
+            result,
+            title: format!("Sobol indices of {}", output_name(answer.output)),
+        };
+        let width = (260 + 130 * result.factors.len() as u32).max(640);
+        save(&fig, &out.path("sobol"), (width, 480)).map(|_| ())
     }
 }
 
@@ -297,75 +404,10 @@ impl Answer for GlobalAnswer<SobolResult> {
     }
 }
 
-impl Request for SobolRequest {
-    const KIND: &'static str = "sobol";
-    type Answer = GlobalAnswer<SobolResult>;
-
-    fn validate(&self) -> Result<()> {
-        self.global.validate()?;
-        table1_gait(&self.gait).validate()?;
-        self.limits.validate()?;
-        self.settings().validate()
-    }
-
-    fn run(&self, at: &Place, progress: OnProgress<'_>) -> Result<Outcome<Self::Answer>> {
-        let settings = self.settings();
-        self.global.run(
-            &self.gait,
-            &self.limits,
-            &self.report,
-            at,
-            |model, factors| sobol_indices(factors, &settings, |x| model.eval(x), progress),
-            |answer, out| {
-                let result = &answer.result;
-                out.write("sobol.json", super::to_json(answer)?.as_bytes())?;
-                out.write("sobol.csv", sobol_csv(result).as_bytes())?;
-                let fig = SobolFigure {
-                    result,
-                    title: format!("Sobol indices of {}", output_name(answer.output)),
-                };
-                let width = (260 + 130 * result.factors.len() as u32).max(640);
-                save(&fig, &out.path("sobol"), (width, 480)).map(|_| ())
-            },
-        )
-    }
-
-    fn check_pieces(text: &str) -> std::result::Result<(), toml::de::Error> {
-        check_global_pieces(text)
-    }
-
-    fn unknown(&self) -> &Unknown {
-        &self.unknown
-    }
-}
-
-/// The pieces of a Sobol or a Morris request, each checked alone.
-fn check_global_pieces(text: &str) -> std::result::Result<(), toml::de::Error> {
-    use super::keys::piece;
-    piece::<GlobalSpec>(text)?;
-    piece::<GaitSpec>(text)?;
-    piece::<LimitsSpec>(text)?;
-    piece::<Report>(text)
-}
-
-/// Morris elementary effects (mu*, sigma) of one output.
+/// The Morris estimator's settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, clap::Args)]
 #[serde(default)]
-#[command(mut_args(table1_flags))]
-pub struct MorrisRequest {
-    /// The fin model and its factors.
-    #[command(flatten)]
-    #[serde(flatten)]
-    pub global: GlobalSpec,
-    /// The base gait (factors override their entries); what it leaves
-    /// out is Table 1's cownose gait.
-    #[command(flatten)]
-    #[serde(flatten)]
-    pub gait: GaitSpec,
-    /// The strain limits (for `exceed-area` and `amplitude`).
-    #[command(flatten)]
-    #[serde(flatten)]
-    pub limits: LimitsSpec,
+pub struct Morris {
     /// Trajectories r (evaluations r (k + 1)).
     #[arg(long, default_value_t = MorrisSettings::default().trajectories)]
     pub trajectories: usize,
@@ -375,39 +417,56 @@ pub struct MorrisRequest {
     /// Seed.
     #[arg(long, default_value_t = MorrisSettings::default().seed)]
     pub seed: u64,
-    /// The report folder (morris.json, morris.csv and morris.svg/png) and
-    /// title.
-    #[command(flatten)]
-    #[serde(flatten)]
-    pub report: Report,
-    #[arg(skip)]
-    #[serde(flatten, skip_serializing)]
-    pub(crate) unknown: Unknown,
 }
 
-impl Default for MorrisRequest {
+impl Default for Morris {
     fn default() -> Self {
         let s = MorrisSettings::default();
-        MorrisRequest {
-            global: GlobalSpec::default(),
-            gait: GaitSpec::default(),
-            limits: LimitsSpec::default(),
+        Morris {
             trajectories: s.trajectories,
             levels: s.levels,
             seed: s.seed,
-            report: Report::default(),
-            unknown: Unknown::default(),
         }
     }
 }
 
-impl MorrisRequest {
+impl Morris {
     fn settings(&self) -> MorrisSettings {
         MorrisSettings {
             trajectories: self.trajectories,
             levels: self.levels,
             seed: self.seed,
         }
+    }
+}
+
+impl Estimator for Morris {
+    const KIND: &'static str = "morris";
+    type Result = MorrisResult;
+
+    fn validate(&self) -> Result<()> {
+        self.settings().validate()
+    }
+
+    fn estimate(
+        &self,
+        model: &FinModel,
+        factors: &[Factor],
+        progress: OnProgress<'_>,
+    ) -> Result<MorrisResult> {
+        morris(factors, &self.settings(), |x| model.eval(x), progress)
+    }
+
+    fn files(answer: &GlobalAnswer<MorrisResult>, out: &OutputSet) -> Result<()> {
+        let result = &answer.result;
+        out.write("morris.json", super::to_json(answer)?.as_bytes())?;
+        out.write("morris.csv", morris_csv(result).as_bytes())?;
+        let fig = MorrisFigure {
+            result,
+            title: format!("Morris screening of {}", output_name(answer.output)),
+            unit: answer.output_unit.into(),
+        };
+        save(&fig, &out.path("morris"), (720, 520)).map(|_| ())
     }
 }
 
@@ -428,47 +487,5 @@ impl Answer for GlobalAnswer<MorrisResult> {
             ));
         }
         lines.join("\n")
-    }
-}
-
-impl Request for MorrisRequest {
-    const KIND: &'static str = "morris";
-    type Answer = GlobalAnswer<MorrisResult>;
-
-    fn validate(&self) -> Result<()> {
-        self.global.validate()?;
-        table1_gait(&self.gait).validate()?;
-        self.limits.validate()?;
-        self.settings().validate()
-    }
-
-    fn run(&self, at: &Place, progress: OnProgress<'_>) -> Result<Outcome<Self::Answer>> {
-        let settings = self.settings();
-        self.global.run(
-            &self.gait,
-            &self.limits,
-            &self.report,
-            at,
-            |model, factors| morris(factors, &settings, |x| model.eval(x), progress),
-            |answer, out| {
-                let result = &answer.result;
-                out.write("morris.json", super::to_json(answer)?.as_bytes())?;
-                out.write("morris.csv", morris_csv(result).as_bytes())?;
-                let fig = MorrisFigure {
-                    result,
-                    title: format!("Morris screening of {}", output_name(answer.output)),
-                    unit: answer.output_unit.into(),
-                };
-                save(&fig, &out.path("morris"), (720, 520)).map(|_| ())
-            },
-        )
-    }
-
-    fn check_pieces(text: &str) -> std::result::Result<(), toml::de::Error> {
-        check_global_pieces(text)
-    }
-
-    fn unknown(&self) -> &Unknown {
-        &self.unknown
     }
 }
