@@ -264,7 +264,9 @@ where
             base: self.global.base(at)?,
             gait: Gait::from(table1_gait(&self.gait).load(at)?.gait),
             output: self.global.output,
-            regions: at.regions(&self.limits)?.map(|set| (set, self.limits.level)),
+            regions: at
+                .regions(&self.limits)?
+                .map(|set| (set, self.limits.level)),
             samples: self.global.steps,
             pivot: self.global.pivot,
         };

@@ -26,7 +26,13 @@ impl Unknown {
 /// Every key a request of type `R` takes, in declaration order (the
 /// fields of its default value; aliases are accepted beside them).
 pub fn allowed_keys<R: Request>() -> Vec<String> {
-    match serde_json::to_value(R::default()) {
+    keys_of(&R::default())
+}
+
+/// The keys `value` serializes, in declaration order: the keys a problem
+/// file of its type takes (aliases are accepted beside them).
+pub fn keys_of<T: serde::Serialize>(value: &T) -> Vec<String> {
+    match serde_json::to_value(value) {
         Ok(serde_json::Value::Object(m)) => m.keys().cloned().collect(),
         _ => Vec::new(),
     }
@@ -37,18 +43,31 @@ pub fn allowed_keys<R: Request>() -> Vec<String> {
 pub fn from_toml<R: Request>(text: &str, file: &Path) -> Result<R> {
     R::check_pieces(text).map_err(|e| toml_error(text, file, &e))?;
     let r: R = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
-    if let Some(key) = r.unknown().keys().find(|k| *k != "kind") {
-        let line = text
-            .lines()
-            .position(|l| {
-                let l = l.trim_start().trim_start_matches('[');
-                l.strip_prefix(key)
-                    .is_some_and(|rest| rest.trim_start().starts_with(['=', ']', '.']))
-            })
-            .map(|i| i + 1);
-        return Err(Error::input(file, line, unknown_key::<R>(key)));
-    }
+    refuse_unknown(text, file, r.unknown(), allowed_keys::<R>)?;
     Ok(r)
+}
+
+/// Refuses the first key of problem-file TOML `text` (from `file`) that
+/// no field took, `unknown`, but `kind`: with its line and the keys
+/// `allowed` lists.
+pub fn refuse_unknown(
+    text: &str,
+    file: &Path,
+    unknown: &Unknown,
+    allowed: impl FnOnce() -> Vec<String>,
+) -> Result<()> {
+    let Some(key) = unknown.keys().find(|k| *k != "kind") else {
+        return Ok(());
+    };
+    let line = text
+        .lines()
+        .position(|l| {
+            let l = l.trim_start().trim_start_matches('[');
+            l.strip_prefix(key)
+                .is_some_and(|rest| rest.trim_start().starts_with(['=', ']', '.']))
+        })
+        .map(|i| i + 1);
+    Err(Error::input(file, line, unknown_key(key, &allowed())))
 }
 
 /// A request of type `R` from a JSON object (what Python sends).
@@ -56,15 +75,16 @@ pub fn from_json<R: Request>(json: &str) -> Result<R> {
     let r: R =
         serde_json::from_str(json).map_err(|e| Error::setting(R::KIND, clip(&e.to_string())))?;
     if let Some(key) = r.unknown().keys().next() {
-        return Err(Error::setting(key, unknown_key::<R>(key).to_string()));
+        let allowed = allowed_keys::<R>();
+        return Err(Error::setting(key, unknown_key(key, &allowed).to_string()));
     }
     Ok(r)
 }
 
-fn unknown_key<R: Request>(key: &str) -> InputError {
+fn unknown_key(key: &str, allowed: &[String]) -> InputError {
     InputError::UnknownKey {
         key: clip(key),
-        allowed: allowed_keys::<R>()
+        allowed: allowed
             .iter()
             .map(|k| format!("`{k}`"))
             .collect::<Vec<_>>()

@@ -41,7 +41,7 @@ pub mod track_synth;
 pub mod envelope;
 pub mod pareto;
 
-pub use keys::{allowed_keys, from_json, from_toml, Unknown};
+pub use keys::{allowed_keys, from_json, from_toml, keys_of, refuse_unknown, Unknown};
 pub use lists::{space_spec, Assign, Bound, SpaceArgs};
 pub use pieces::{
     parse_pair, DlcSpec, Fin, FlowSpec, GaitRef, GaitSpec, LimitsSpec, PathOrFlag, Report,

@@ -310,6 +310,13 @@ pub struct Report {
     pub out: Option<PathBuf>,
 }
 
+impl Report {
+    /// The title to show: none when it is absent or empty.
+    pub fn shown_title(&self) -> Option<&str> {
+        self.title.as_deref().filter(|t| !t.is_empty())
+    }
+}
+
 /// An output that names its own file, or (`true` in a problem file) goes
 /// into the report folder under its usual name.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -30,6 +30,7 @@ use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
 use crate::model::regions::{Limits, RegionSet, Verdict};
 use crate::model::skeleton::Skeleton;
+use crate::request::{keys_of, refuse_unknown, LimitsSpec, Report, Unknown};
 use crate::studies::experiments::{default_steps, json};
 use crate::studies::file::ProblemFile;
 use crate::studies::swap::{measure_row, SwapRow};
@@ -40,21 +41,18 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// `kind = "findings"`: the published findings, each under its criterion.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FindingsProblem {
-    /// Free text shown in reports.
-    #[serde(default)]
-    pub title: String,
+    /// The title and the output folder (`findings.json`, `findings.md`).
+    #[serde(flatten)]
+    pub report: Report,
+    /// The level k of the limits mean - k*SD (each specimen names its
+    /// region file).
+    #[serde(flatten)]
+    pub limits: LimitsSpec,
     /// Samples per cycle.
     #[serde(default = "default_steps")]
     pub steps: usize,
-    /// Level k of the limits mean - k*SD.
-    #[serde(default)]
-    pub level: f64,
-    /// Output folder (`findings.json`, `findings.md`).
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
     /// The specimens: skeleton, limits, own inputs and tracked fin edge.
     #[serde(rename = "specimen")]
     pub specimens: Vec<Specimen>,
@@ -67,10 +65,12 @@ pub struct FindingsProblem {
     /// The findings.
     #[serde(rename = "finding")]
     pub findings: Vec<FindingSpec>,
+    #[serde(flatten, skip_serializing)]
+    pub(crate) unknown: Unknown,
 }
 
 /// One specimen.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Specimen {
     /// Short name, used by the findings.
@@ -87,7 +87,7 @@ pub struct Specimen {
 }
 
 /// The planform perturbation (paper section 3.3, figure 11).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TransplantSpec {
     /// Specimen whose joint arrangement is moved.
@@ -109,7 +109,7 @@ fn default_min_fraction() -> f64 {
 }
 
 /// The rigid-segment check's scans.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigiditySpec {
     /// Flat scan (joint table).
@@ -224,7 +224,7 @@ impl Condition {
 }
 
 /// One finding in the problem file.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FindingSpec {
     /// Short identifier.
@@ -284,6 +284,12 @@ fn load_specimens<'a>(
     {
         return Err(bad(file, format!("no [[specimen]] is named `{name}`")));
     }
+    if p.limits.regions.is_some() {
+        return Err(bad(
+            file,
+            "`regions` is a key of each [[specimen]], which names its own region file".into(),
+        ));
+    }
     let mut out: Vec<Loaded> = Vec::new();
     for spec in &p.specimens {
         if out.iter().any(|l| l.spec.name == spec.name) {
@@ -297,7 +303,7 @@ fn load_specimens<'a>(
             None => file.skeleton("skeleton", &spec.skeleton, None)?.0,
         };
         let set = RegionSet::read(&file.existing("regions", &spec.regions)?)?;
-        let limits = Limits::new(&skel, &set, p.level)?;
+        let limits = Limits::new(&skel, &set, p.limits.level)?;
         let gait = Gait::from(spec.gait);
         gait.validate()?;
         out.push(Loaded {
@@ -325,6 +331,7 @@ pub fn read_findings(path: &Path) -> Result<(ProblemFile, FindingsProblem)> {
     let text =
         std::str::from_utf8(&bytes).map_err(|_| Error::input(path, None, InputError::NotText))?;
     let FindingsOnly::Findings(p) = toml::from_str(text).map_err(|e| toml_error(text, path, &e))?;
+    refuse_unknown(text, path, &p.unknown, || keys_of(&p))?;
     let file = ProblemFile {
         path: path.to_path_buf(),
     };
@@ -467,8 +474,9 @@ fn transplant_cases<'a>(
     let moved = transplant(&src.skel, &tgt.skel, &settings, &label)?.skeleton;
     let part2 = Gait::from(t.part2);
     part2.validate()?;
-    let run =
-        |label: &str, s: &Skeleton, g: Gait| run_case(label, s, g, &tgt.set, p.level, p.steps);
+    let run = |label: &str, s: &Skeleton, g: Gait| {
+        run_case(label, s, g, &tgt.set, p.limits.level, p.steps)
+    };
     Ok([
         run("target", &tgt.skel, tgt.gait)?,
         run("transplant", &moved, tgt.gait)?,
@@ -598,7 +606,7 @@ pub fn run_findings(
     file: &ProblemFile,
     p: &FindingsProblem,
 ) -> Result<(FindingsReport, Vec<String>)> {
-    let dir = file.output_dir(&p.output_dir);
+    let dir = file.output_dir(&p.report.out);
     let out = OutputSet::open(&dir)?;
     let report = evaluate_findings(file, p)?;
     out.write("findings.json", json(&report)?.as_bytes())?;
@@ -606,9 +614,7 @@ pub fn run_findings(
     out.write("findings.md", md.as_bytes())?;
     let mut lines = out.warning_lines();
     out.commit()?;
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
+    lines.extend(p.report.shown_title().map(str::to_string));
     let held = report.findings.iter().filter(|f| f.holds).count();
     lines.push(md);
     lines.push(format!("{held} of {} findings hold", report.findings.len()));

@@ -126,7 +126,11 @@ pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
         Some(EnvelopeRequest::KIND) => Problem::Envelope(Box::new(request::from_toml(text, file)?)),
         Some(EnvelopeQueryRequest::KIND) => Problem::EnvelopeQuery(request::from_toml(text, file)?),
         Some(ParetoRequest::KIND) => Problem::Pareto(Box::new(request::from_toml(text, file)?)),
-        _ => toml::from_str(text).map_err(|e| toml_error(text, file, &e))?,
+        _ => {
+            let study = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
+            refuse_unknown_study_keys(&study, text, file)?;
+            study
+        }
     };
     Ok(LoadedProblem {
         problem,
@@ -134,6 +138,27 @@ pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
             path: file.to_path_buf(),
         },
     })
+}
+
+/// Refuses a key of a study problem (swap, transplant, findings,
+/// calibrate, coverage) that no field took, as the request readers do.
+fn refuse_unknown_study_keys(study: &Problem, text: &str, file: &Path) -> Result<()> {
+    fn refuse<P: serde::Serialize>(
+        p: &P,
+        unknown: &request::Unknown,
+        text: &str,
+        file: &Path,
+    ) -> Result<()> {
+        request::refuse_unknown(text, file, unknown, || request::keys_of(p))
+    }
+    match study {
+        Problem::Swap(p) => refuse(p, &p.unknown, text, file),
+        Problem::Transplant(p) => refuse(p, &p.unknown, text, file),
+        Problem::Findings(p) => refuse(p, &p.unknown, text, file),
+        Problem::Calibrate(p) => refuse(p, &p.unknown, text, file),
+        Problem::Coverage(p) => refuse(p.as_ref(), &p.unknown, text, file),
+        _ => Ok(()),
+    }
 }
 
 /// Reads a problem file.
@@ -220,8 +245,18 @@ fn run_transplant(
 ) -> Result<Vec<String>> {
     let source = lp.file.existing("source", &p.source)?;
     let target = lp.file.existing("target", &p.target)?;
-    let regions = lp.file.existing("regions", &p.regions)?;
-    let dir = lp.file.output_dir(&p.output_dir);
+    let regions = p.limits.regions.as_deref().ok_or_else(|| {
+        Error::input(
+            &lp.file.path,
+            None,
+            InputError::other(
+                None,
+                "name the region file of failure-strain limits: `regions`",
+            ),
+        )
+    })?;
+    let regions = lp.file.existing("regions", regions)?;
+    let dir = lp.file.output_dir(&p.report.out);
     let oracle = crate::request::sensitivity::default_oracle(&p.part1.into(), p.steps);
     let (_, lines) = crate::studies::transplant::run_transplant(
         p,

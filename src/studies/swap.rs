@@ -26,33 +26,30 @@ use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
 use crate::model::regions::{Limits, RegionSet, Verdict};
 use crate::model::skeleton::Skeleton;
 use crate::plot::strainmap::{ColorBy, StrainMap};
+use crate::request::{LimitsSpec, Report, Unknown};
 use crate::studies::file::ProblemFile;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// `kind = "swap"`: every skeleton under every set of inputs.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SwapProblem {
-    /// Free text shown in reports.
-    #[serde(default)]
-    pub title: String,
+    /// The title and the output folder.
+    #[serde(flatten)]
+    pub report: Report,
+    /// The level k of the limits (each skeleton names its region file) mean - k*SD.
+    #[serde(flatten)]
+    pub limits: LimitsSpec,
     /// Samples per cycle.
     #[serde(default = "default_steps")]
     pub steps: usize,
-    /// Level k of the limits mean - k*SD.
-    #[serde(default)]
-    pub level: f64,
     /// What colours the strain maps.
     #[serde(default)]
     pub color_by: ColorBy,
     /// One colour scale for all maps of the study, or one per map.
     #[serde(default)]
     pub scale: MapScale,
-    /// Output folder.
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
     /// The skeletons, each with its region file.
     #[serde(rename = "skeleton")]
     pub skeletons: Vec<SwapSkeleton>,
@@ -61,10 +58,12 @@ pub struct SwapProblem {
     /// What the paper reports, per (skeleton, inputs) pair.
     #[serde(default)]
     pub paper: Vec<PaperResult>,
+    #[serde(flatten, skip_serializing)]
+    pub(crate) unknown: Unknown,
 }
 
 /// How the strain maps of one swap study are scaled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum MapScale {
     /// One scale for all maps of a kind (strain, share), so equal colours
@@ -80,7 +79,7 @@ fn default_steps() -> usize {
 }
 
 /// One skeleton of a swap study.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SwapSkeleton {
     /// Short name (used in file names and the table).
@@ -95,7 +94,7 @@ pub struct SwapSkeleton {
 }
 
 /// One set of kinematic inputs of a swap study.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SwapInputs {
     /// Short name.
@@ -105,7 +104,7 @@ pub struct SwapInputs {
 }
 
 /// The paper's statement about one pair.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PaperResult {
     /// Skeleton name.
@@ -168,6 +167,11 @@ fn slug(s: &str) -> String {
 impl SwapProblem {
     fn check(&self, lp: &ProblemFile) -> Result<()> {
         let bad = |what: String| Error::input(&lp.path, None, InputError::other(None, what));
+        if self.limits.regions.is_some() {
+            return Err(bad(
+                "`regions` is a key of each [[skeleton]], which names its own region file".into(),
+            ));
+        }
         if self.skeletons.is_empty() || self.inputs.is_empty() {
             return Err(bad(
                 "a swap study needs at least one [[skeleton]] and one [[inputs]]".into(),
@@ -219,13 +223,11 @@ impl SwapProblem {
 /// Runs a swap study; returns the lines to show the user.
 pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
     p.check(lp)?;
-    let dir = lp.output_dir(&p.output_dir);
+    let dir = lp.output_dir(&p.report.out);
     let out = OutputSet::open(&dir)?;
     let mut lines = Vec::new();
     lines.extend(out.warning_lines());
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
+    lines.extend(p.report.shown_title().map(str::to_string));
     let mut rows = Vec::new();
     let mut maps = Vec::new();
     let mut specimens = String::new();
@@ -248,7 +250,7 @@ pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
             ));
         }
         let set = RegionSet::read(&set_path)?;
-        let limits = Limits::new(&skel, &set, p.level)?;
+        let limits = Limits::new(&skel, &set, p.limits.level)?;
         let opts = EvalOptions {
             derivatives: false,
             record: false,
@@ -289,7 +291,7 @@ pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
         map.save(&out.path(stem))?;
     }
     out.write("swap.csv", swap_csv(&rows).as_bytes())?;
-    let mut md = swap_markdown(&rows, p.level);
+    let mut md = swap_markdown(&rows, p.limits.level);
     if !specimens.is_empty() {
         let _ = write!(
             md,

@@ -22,6 +22,7 @@ use crate::model::skeleton::Skeleton;
 use crate::plot::kit::region_outline;
 use crate::plot::save;
 use crate::plot::studies::{planform_size, Curve, LinePlot, StrainMapFigure, StrainPanel};
+use crate::request::{LimitsSpec, Report, Unknown};
 use crate::studies::experiments::{default_steps, json};
 use crate::synth::skeleton::SynthParams;
 use plotters::style::RGBColor;
@@ -72,26 +73,21 @@ pub struct SweepSpec {
 
 /// `kind = "transplant"`: the paper's planform perturbation (see `transplant`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct TransplantProblem {
-    /// Free text shown in reports.
-    #[serde(default)]
-    pub title: String,
+    /// The title and the output folder.
+    #[serde(flatten)]
+    pub report: Report,
     /// The skeleton whose joint arrangement is transplanted.
     pub source: PathBuf,
     /// The skeleton whose planform, R, span and aspect ratio it takes.
     pub target: PathBuf,
-    /// Region file of failure-strain limits (applied to both skeletons).
-    pub regions: PathBuf,
-    /// Level k of the limits.
-    #[serde(default)]
-    pub level: f64,
+    /// The region file of failure-strain limits (applied to both
+    /// skeletons; required) and the level k.
+    #[serde(flatten)]
+    pub limits: LimitsSpec,
     /// Samples per cycle.
     #[serde(default = "default_steps")]
     pub steps: usize,
-    /// Output folder.
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
     /// Shortest added last piece (fraction of the median segment).
     #[serde(default = "default_min_fraction")]
     pub min_segment_fraction: f64,
@@ -109,6 +105,8 @@ pub struct TransplantProblem {
     /// The paper's figures, for the side-by-side report.
     #[serde(default)]
     pub paper: Option<PaperFigures>,
+    #[serde(flatten, skip_serializing)]
+    pub(crate) unknown: Unknown,
 }
 
 fn default_min_fraction() -> f64 {
@@ -329,11 +327,32 @@ pub fn run_transplant(
     let skel = t.skeleton.clone();
     let g1: Gait = p.part1.into();
     let g2: Gait = p.part2.into();
-    let real = run_case("target, part 1 gait", &target, g1, &set, p.level, p.steps)?;
-    let moved = run_case("transplant, part 1 gait", &skel, g1, &set, p.level, p.steps)?;
-    let part2 = run_case("transplant, part 2 gait", &skel, g2, &set, p.level, p.steps)?;
+    let real = run_case(
+        "target, part 1 gait",
+        &target,
+        g1,
+        &set,
+        p.limits.level,
+        p.steps,
+    )?;
+    let moved = run_case(
+        "transplant, part 1 gait",
+        &skel,
+        g1,
+        &set,
+        p.limits.level,
+        p.steps,
+    )?;
+    let part2 = run_case(
+        "transplant, part 2 gait",
+        &skel,
+        g2,
+        &set,
+        p.limits.level,
+        p.steps,
+    )?;
     let target_amplitude_mm =
-        oracle.max_amplitude(&target, &Limits::new(&target, &set, p.level)?)?;
+        oracle.max_amplitude(&target, &Limits::new(&target, &set, p.limits.level)?)?;
     let mut sweep = Vec::new();
     if let Some(sw) = &p.sweep {
         for &a in &sw.alpha_deg {
@@ -357,7 +376,7 @@ pub fn run_transplant(
             };
             sweep.push(match built {
                 Ok(s) => {
-                    let lim = Limits::new(&s, &set, p.level)?;
+                    let lim = Limits::new(&s, &set, p.limits.level)?;
                     SweepPoint {
                         alpha_deg: a,
                         amplitude_mm: Some(oracle.max_amplitude(&s, &lim)?),
@@ -642,9 +661,7 @@ fn sweep_plot(rep: &TransplantReport) -> Option<LinePlot> {
 fn transplant_lines(rep: &TransplantReport, p: &TransplantProblem, dir: &Path) -> Vec<String> {
     let t = &rep.transplant;
     let mut lines = Vec::new();
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
+    lines.extend(p.report.shown_title().map(str::to_string));
     lines.push(format!(
         "transplant: R = {} (target {}), S = {}, {} links, span {:.3} mm (target {:.3}), chord {:.3} mm (target {:.3})",
         rep.radials,

@@ -3,8 +3,9 @@
 use crate::common::{raygait, shipped, skeleton, temp_dir};
 use raygait::model::gait::{ATLANTIC_TABLE1, COWNOSE_TABLE1};
 use raygait::model::regions::{Limits, RegionSet, Verdict};
-use raygait::studies::problem::{load_problem, Problem};
+use raygait::studies::problem::{load_problem, parse_problem, run_problem, Problem};
 use raygait::{evaluate, EvalOptions, Gait, Workspace};
+use std::path::Path;
 
 fn problem_text(steps: usize, extra: &str) -> String {
     let p = |rel: &str| format!("{:?}", shipped(rel).to_str().unwrap());
@@ -172,7 +173,7 @@ fn the_shipped_swap_problem_runs_both_skeletons_under_both_table1_inputs() {
         gaits,
         [("cownose", COWNOSE_TABLE1), ("atlantic", ATLANTIC_TABLE1)]
     );
-    assert_eq!(p.level, 0.0);
+    assert_eq!(p.limits.level, 0.0);
     assert_eq!(p.paper.len(), 4, "the paper's statement for every pair");
 }
 
@@ -219,4 +220,39 @@ fn run_scale_flag_overrides_the_files_shared_scale() {
         err.contains("--scale applies to swap studies only"),
         "{err}"
     );
+}
+
+/// The title, the level and the folder are the shared pieces' keys: the
+/// folder as `out` or its older spelling `output_dir`. A top-level
+/// `regions` (each skeleton names its own) and an unknown key are
+/// refused, the unknown key with its line and the keys allowed.
+#[test]
+fn swap_takes_the_shared_pieces_keys() {
+    let read = |text: String| parse_problem(&text, Path::new("swap.toml"));
+    let pieces = "out = \"elsewhere\"\ntitle = \"T\"\nlevel = 1.5";
+    let lp = read(problem_text(20, "").replace("output_dir = \"out\"", pieces)).expect("parses");
+    let Problem::Swap(p) = lp.problem else {
+        panic!("kind is swap")
+    };
+    assert_eq!(p.report.out, Some("elsewhere".into()));
+    assert_eq!(p.report.shown_title(), Some("T"));
+    assert_eq!(p.limits.level, 1.5);
+    let Problem::Swap(p) = read(problem_text(20, "")).expect("parses").problem else {
+        panic!("kind is swap")
+    };
+    assert_eq!(p.report.out, Some("out".into()));
+    assert_eq!((p.report.shown_title(), p.limits.level), (None, 0.0));
+
+    let e = read(problem_text(20, "").replace("steps = 20", "steps = 20\ncolour = 1"))
+        .expect_err("an unknown key")
+        .to_string();
+    assert!(e.starts_with("swap.toml:3: unknown key `colour`"), "{e}");
+    assert!(e.contains("`out`") && e.contains("`level`"), "{e}");
+
+    let lp = read(problem_text(20, "").replace("steps = 20", "steps = 20\nregions = \"r.toml\""))
+        .expect("parses");
+    let e = run_problem(&lp)
+        .expect_err("regions at the top")
+        .to_string();
+    assert!(e.contains("`regions` is a key of each [[skeleton]]"), "{e}");
 }

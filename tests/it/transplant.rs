@@ -326,6 +326,28 @@ fn a_transplant_problem_with_an_unknown_key_is_refused_with_its_line() {
     );
 }
 
+/// The region file is required (it is the optional `regions` of the
+/// shared limits piece): a problem without one is refused before anything
+/// is written.
+#[test]
+fn a_transplant_problem_without_regions_is_refused() {
+    let file = shipped("tests/data/bad/transplant_unknown_key.toml");
+    let text = std::fs::read_to_string(&file).expect("reads");
+    let text: String = text
+        .lines()
+        .filter(|l| !l.starts_with("regions") && !l.starts_with("trimm"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let lp = raygait::studies::problem::parse_problem(&text, &file).expect("parses");
+    let e = raygait::studies::problem::run_problem(&lp)
+        .expect_err("no regions")
+        .to_string();
+    assert!(
+        e.contains("name the region file") && e.contains("`regions`"),
+        "{e}"
+    );
+}
+
 /// Why figure 11 cannot be the amplitude: in this model Nc only shifts each
 /// radial's phase, so the largest z over the cycle of every margin joint is
 /// the same for Nc 0.2 and 0.7, while the fin at one instant changes.

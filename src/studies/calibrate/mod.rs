@@ -26,6 +26,7 @@ use crate::io::OutputSet;
 use crate::model::skeleton::Skeleton;
 use crate::plot::kit::save;
 use crate::plot::studies::{FractionBar, FractionsFigure};
+use crate::request::{Report, Unknown};
 use crate::solvers::progress::{Counter, OnProgress};
 use crate::solvers::rng::SplitMix64;
 use crate::studies::experiments::json;
@@ -48,12 +49,12 @@ mod report;
 pub const MAX_CALIBRATE_SAMPLES: usize = 4096;
 
 /// `kind = "calibrate"`: generator parameters sampled against the findings.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CalibrateProblem {
-    /// Free text shown in reports.
-    #[serde(default)]
-    pub title: String,
+    /// The title (the figure's, "Robustness of the findings" when none is
+    /// given) and the output folder.
+    #[serde(flatten)]
+    pub report: Report,
     /// The findings problem (`kind = "findings"`) evaluated at each sample.
     pub findings: PathBuf,
     /// Number of samples, 1 to [`MAX_CALIBRATE_SAMPLES`].
@@ -65,12 +66,11 @@ pub struct CalibrateProblem {
     pub calibrate: Vec<String>,
     /// Held-out findings, reported at the chosen sample.
     pub validate: Vec<String>,
-    /// Output folder.
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
     /// The box, per specimen of the findings file (`[box.<specimen>]`).
     #[serde(rename = "box")]
     pub boxes: BTreeMap<String, SpecimenBox>,
+    #[serde(flatten, skip_serializing)]
+    pub(crate) unknown: Unknown,
 }
 
 /// The generator preset a specimen's skeleton starts from.
@@ -85,7 +85,7 @@ pub enum Preset {
 
 /// Bounds `[lo, hi]` on the generator parameters of one specimen (mm,
 /// degrees); a parameter without bounds keeps the preset's value.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpecimenBox {
     /// The preset the other parameters come from.
@@ -624,7 +624,7 @@ pub fn run_calibrate(
     p: &CalibrateProblem,
     progress: OnProgress<'_>,
 ) -> Result<Vec<String>> {
-    let dir = file.output_dir(&p.output_dir);
+    let dir = file.output_dir(&p.report.out);
     let report = evaluate_calibration(file, p, progress)?;
     let out = OutputSet::open(&dir)?;
     out.write("calibrate.json", json(&report)?.as_bytes())?;
@@ -635,7 +635,11 @@ pub fn run_calibrate(
         out.write(name, text.as_bytes())?;
     }
     let fig = FractionsFigure {
-        title: if p.title.is_empty() { "Robustness of the findings".into() } else { p.title.clone() },
+        title: p
+            .report
+            .shown_title()
+            .unwrap_or("Robustness of the findings")
+            .into(),
         subtitle: format!(
             "fraction of {} sampled anatomies in which each finding holds (blue: calibration, orange: held out), +-1 binomial SE",
             report.robustness.first().map_or(0, |r| r.evaluated)
@@ -655,9 +659,7 @@ pub fn run_calibrate(
     save(&fig, &out.path("robustness"), (900, 140 + 34 * rows))?;
     let mut lines = out.warning_lines();
     out.commit()?;
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
+    lines.extend(p.report.shown_title().map(str::to_string));
     lines.push(md);
     lines.push(format!("wrote {}", dir.display()));
     Ok(lines)

@@ -34,6 +34,7 @@ use crate::error::{Error, InputError, Result};
 use crate::io::OutputSet;
 use crate::model::gait::Gait;
 use crate::model::skeleton::Skeleton;
+use crate::request::{Report, Unknown};
 use crate::solvers::progress::{Counter, OnProgress};
 use crate::solvers::rng::SplitMix64;
 use crate::studies::calibrate::Preset;
@@ -57,12 +58,11 @@ pub const MAX_REPLICATES: usize = 20_000;
 const MAX_DRAWS: usize = 1000;
 
 /// `kind = "coverage"`: the Monte Carlo coverage of the fit's intervals.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CoverageProblem {
-    /// Free text shown in reports.
-    #[serde(default)]
-    pub title: String,
+    /// The title and the output folder.
+    #[serde(flatten)]
+    pub report: Report,
     /// Replicates per skeleton, 1 to [`MAX_REPLICATES`].
     pub replicates: usize,
     /// Seed of every replicate's stream.
@@ -101,9 +101,8 @@ pub struct CoverageProblem {
     /// The skeletons (`[[skeleton]]`).
     #[serde(rename = "skeleton")]
     pub skeletons: Vec<SkeletonSpec>,
-    /// Output folder.
-    #[serde(default)]
-    pub output_dir: Option<PathBuf>,
+    #[serde(flatten, skip_serializing)]
+    pub(crate) unknown: Unknown,
 }
 
 fn all_methods() -> Vec<CiMethod> {
@@ -150,7 +149,7 @@ pub struct GaitBox {
 
 /// One skeleton of the study: a joint table (`file`) or a generated one
 /// (`synth`), exactly one of them.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SkeletonSpec {
     /// Name in the report.
@@ -165,7 +164,7 @@ pub struct SkeletonSpec {
 
 /// Generator parameters: a preset and the values that differ from it (mm,
 /// degrees), as `raygait skeleton synth --preset P --flag value`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SynthSpec {
     /// The preset the other parameters come from.
@@ -662,7 +661,7 @@ pub fn run_coverage(
     p: &CoverageProblem,
     progress: OnProgress<'_>,
 ) -> Result<Vec<String>> {
-    let dir = file.output_dir(&p.output_dir);
+    let dir = file.output_dir(&p.report.out);
     let (report, mut lines) = evaluate_coverage(file, p, progress)?;
     let out = OutputSet::open(&dir)?;
     out.write("coverage.json", json(&report)?.as_bytes())?;
@@ -672,9 +671,7 @@ pub fn run_coverage(
     out.write("coverage.md", md.as_bytes())?;
     lines.extend(out.warning_lines());
     out.commit()?;
-    if !p.title.is_empty() {
-        lines.push(p.title.clone());
-    }
+    lines.extend(p.report.shown_title().map(str::to_string));
     lines.push(md);
     lines.push(format!("wrote {}", dir.display()));
     Ok(lines)
