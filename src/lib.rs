@@ -12,13 +12,22 @@
 //!
 //! | layer | job |
 //! |---|---|
-//! | [`solvers`] | numerics that know nothing of fins |
+//! | `solvers` | numerics that know nothing of fins |
 //! | [`model`] | the fin, one gait, its strain and the verdict |
-//! | [`geometry`], [`synth`] | new skeletons from old; synthetic data |
-//! | [`analysis`] | one user question per module |
-//! | [`io`], [`plot`] | file formats and the atomic writer; figures |
+//! | `geometry`, `synth` | new skeletons from old; synthetic data |
+//! | `analysis` | one user question per module |
+//! | `io`, `plot` | file formats and the atomic writer; figures |
 //! | [`request`] | one request type per question, read by every door |
-//! | [`studies`] | the problem runner and the paper's experiments |
+//! | `studies` | the problem runner and the paper's experiments |
+//!
+//! What a user calls is public and documented here: the [`model`] (the fin,
+//! one gait, its strain, the verdict), the [`request`] types (one per
+//! question, as the command line, problem files and Python read them, with
+//! their answers), the [`error`] types and the [`prelude`], which re-exports
+//! the functions and result types of the layers beneath. The other layers
+//! are the implementation: hidden from these pages, reachable only for this
+//! repository's binary, Python bindings, benchmarks, fuzz targets and tests,
+//! and free to change.
 //!
 //! # A walk through the library
 //!
@@ -81,18 +90,28 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod analysis;
 pub mod error;
-pub mod geometry;
-pub mod io;
 pub mod model;
-pub mod plot;
-pub mod request;
-pub mod solvers;
-pub mod studies;
-pub mod synth;
-
 pub mod prelude;
+pub mod request;
+
+// The implementation layers (see the crate doc): public only so that the
+// binary, the Python bindings, the benchmarks, the fuzz targets and the
+// tests of this repository can reach them.
+#[doc(hidden)]
+pub mod analysis;
+#[doc(hidden)]
+pub mod geometry;
+#[doc(hidden)]
+pub mod io;
+#[doc(hidden)]
+pub mod plot;
+#[doc(hidden)]
+pub mod solvers;
+#[doc(hidden)]
+pub mod studies;
+#[doc(hidden)]
+pub mod synth;
 
 pub use error::{Error, InputError, PolygonFault, Result};
 pub use model::gait::Gait;

@@ -668,11 +668,6 @@ impl<'a> CommonDraws<'a> {
         })
     }
 
-    /// Whether the covariance is zero (the gait exact, one evaluation).
-    pub fn is_exact(&self) -> bool {
-        self.offsets.dims == 0
-    }
-
     /// Gait points per estimate (1 when exact).
     pub fn points(&self) -> usize {
         self.offsets.offsets.len()

@@ -123,21 +123,6 @@ impl SimulateSummary {
     }
 }
 
-/// The `simulate --json` object: the summary, plus the verdict keys
-/// (`feasible`, `exceed_area_fraction`, `regions`, ...) when regions are given.
-#[derive(Debug, Clone, Serialize)]
-pub struct SimulateJson<'a> {
-    /// The summary.
-    #[serde(flatten)]
-    pub summary: &'a SimulateSummary,
-    /// The verdict, when a region file was given.
-    #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    pub verdict: Option<&'a Verdict>,
-    /// The probability that the gait holds, when a region file was given.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub feasibility: Option<&'a crate::analysis::feasibility::Feasibility>,
-}
-
 impl Verdict {
     /// A short human-readable verdict.
     pub fn human(&self) -> String {

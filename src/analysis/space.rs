@@ -42,7 +42,7 @@ impl Param {
     /// The input named `s`: `theta_max`, `nc`, `ns`, `delta`, or the JSON
     /// spellings `theta_max_deg` and `delta_deg` (and `theta-max`) as equal
     /// aliases.
-    pub fn from_name(s: &str) -> Option<Param> {
+    pub(crate) fn from_name(s: &str) -> Option<Param> {
         match s.trim() {
             "theta_max" | "theta-max" | "theta_max_deg" => Some(Param::ThetaMax),
             "nc" => Some(Param::Nc),
@@ -58,12 +58,12 @@ impl Param {
     }
 
     /// Whether the input is an angle (degrees at the edges).
-    pub fn is_angle(self) -> bool {
+    pub(crate) fn is_angle(self) -> bool {
         matches!(self, Param::ThetaMax | Param::Delta)
     }
 
     /// A value in edge units (degrees for angles) to library units (rad).
-    pub fn to_internal(self, v: f64) -> f64 {
+    pub(crate) fn to_internal(self, v: f64) -> f64 {
         if self.is_angle() {
             v.to_radians()
         } else {
@@ -72,7 +72,7 @@ impl Param {
     }
 
     /// A value in library units to edge units.
-    pub fn to_user(self, v: f64) -> f64 {
+    pub(crate) fn to_user(self, v: f64) -> f64 {
         if self.is_angle() {
             v.to_degrees()
         } else {

@@ -96,7 +96,7 @@ impl RadialPath {
     }
 
     /// Unit tangent (pointing outward) of path segment `i` (1-based).
-    pub fn segment_tangent(&self, i: usize) -> Vector2<f64> {
+    pub(crate) fn segment_tangent(&self, i: usize) -> Vector2<f64> {
         (self.points[i] - self.points[i - 1]) / (self.arcs[i] - self.arcs[i - 1])
     }
 
@@ -342,7 +342,7 @@ pub fn default_pivot(skel: &Skeleton) -> [f64; 2] {
 }
 
 /// The pivot point (mm) of normalized coordinates `uv` on `skel`.
-pub fn pivot_point(skel: &Skeleton, uv: [f64; 2]) -> Point2<f64> {
+pub(crate) fn pivot_point(skel: &Skeleton, uv: [f64; 2]) -> Point2<f64> {
     Point2::new(uv[0] * skel.span(), skel.y_min() + uv[1] * skel.chord())
 }
 

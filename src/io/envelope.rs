@@ -277,7 +277,7 @@ impl Envelope {
 }
 
 /// File names of a run's outputs in its folder.
-pub fn checkpoint_name(shard: Option<Shard>) -> String {
+pub(crate) fn checkpoint_name(shard: Option<Shard>) -> String {
     match shard {
         None => "envelope.ckpt".into(),
         Some(s) => format!("envelope.shard-{}-of-{}.ckpt", s.index, s.count),
@@ -519,7 +519,7 @@ impl Checkpoint {
     }
 
     /// Appends one finished cell as a checked record.
-    pub fn append(&self, cell: &Cell) -> Result<()> {
+    pub(crate) fn append(&self, cell: &Cell) -> Result<()> {
         let line = checked_line(&cell_json(cell)?);
         let mut f = self
             .file

@@ -37,7 +37,7 @@ const KEYS: [(&str, Option<&str>); 5] = [
 ];
 
 /// Reads the gait file at `path`.
-pub fn read_gait(path: &Path) -> Result<GaitFile> {
+pub(crate) fn read_gait(path: &Path) -> Result<GaitFile> {
     let text = crate::io::read_text(path)?;
     parse_gait(&text, path)
 }

@@ -114,7 +114,7 @@ fn replace_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// Creates folder `dir` and its parents; a file in the way is named in one
 /// clear error (not "File exists").
-pub fn create_folder(dir: &Path) -> Result<()> {
+pub(crate) fn create_folder(dir: &Path) -> Result<()> {
     if let Some(file) = dir
         .ancestors()
         .find(|a| !a.as_os_str().is_empty() && std::fs::metadata(a).is_ok_and(|m| !m.is_dir()))
@@ -136,7 +136,7 @@ pub fn read(path: &Path) -> Result<Vec<u8>> {
 
 /// Reads a whole file as UTF-8 text, naming it in the error; a leading
 /// UTF-8 byte-order mark (as spreadsheet exports write) is dropped.
-pub fn read_text(path: &Path) -> Result<String> {
+pub(crate) fn read_text(path: &Path) -> Result<String> {
     let mut bytes = read(path)?;
     if bytes.starts_with(BOM) {
         bytes.drain(..BOM.len());

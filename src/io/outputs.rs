@@ -80,7 +80,7 @@ impl OutputSet {
     }
 
     /// The warnings as a report prints them, one `warning: ...` line each.
-    pub fn warning_lines(&self) -> Vec<String> {
+    pub(crate) fn warning_lines(&self) -> Vec<String> {
         self.warnings
             .iter()
             .map(|w| format!("warning: {w}"))

@@ -79,7 +79,7 @@ impl RegionSet {
     }
 
     /// The set as TOML text, with `comments` as leading `#` lines.
-    pub fn to_toml(&self, comments: &[String]) -> Result<String> {
+    pub(crate) fn to_toml(&self, comments: &[String]) -> Result<String> {
         let body = toml::to_string(self).map_err(|e| Error::setting("regions", e.to_string()))?;
         let mut out: String = comments.iter().map(|c| format!("# {c}\n")).collect();
         out.push_str(&body);

@@ -15,7 +15,7 @@ use crate::model::skeleton::Skeleton;
 const LINKS_HEADER: &str = "radial,joint,peak_strain,rest_length_mm,area_mm2";
 
 /// The links table `radial,joint,peak_strain,rest_length_mm,area_mm2`.
-pub fn links_csv(skel: &Skeleton, ws: &Workspace) -> String {
+pub(crate) fn links_csv(skel: &Skeleton, ws: &Workspace) -> String {
     let mut table = Table::new(&[], LINKS_HEADER.split(','));
     for (l, link) in skel.links().iter().enumerate() {
         table.row(&[
@@ -35,7 +35,7 @@ pub fn links_csv(skel: &Skeleton, ws: &Workspace) -> String {
 /// peak strain / limit, `failure_probability` P(threshold < peak strain)
 /// with the threshold Normal(mean, SD). `limits` and `verdict` belong to
 /// `set` on `skel` with the gait of `ws`.
-pub fn links_csv_with_regions(
+pub(crate) fn links_csv_with_regions(
     skel: &Skeleton,
     ws: &Workspace,
     set: &RegionSet,
@@ -62,7 +62,7 @@ pub fn links_csv_with_regions(
 
 /// The positions table `step,radial,joint,x,y,z` (mm); step k is phase k/N.
 /// Needs a workspace built with `record`.
-pub fn positions_csv(skel: &Skeleton, ws: &Workspace) -> String {
+pub(crate) fn positions_csv(skel: &Skeleton, ws: &Workspace) -> String {
     let mut table = Table::new(&[], "step,radial,joint,x,y,z".split(','));
     for k in 0..ws.samples() {
         for r in 1..=skel.radials() {
@@ -83,7 +83,7 @@ pub fn positions_csv(skel: &Skeleton, ws: &Workspace) -> String {
 }
 
 /// The joint map as CSV `radial,joint,x_mm,y_mm,outward_per_mm,inward_per_mm`.
-pub fn joint_map_csv(map: &[JointGradient]) -> String {
+pub(crate) fn joint_map_csv(map: &[JointGradient]) -> String {
     let mut table = Table::new(
         &[],
         "radial,joint,x_mm,y_mm,outward_per_mm,inward_per_mm".split(','),
@@ -102,7 +102,7 @@ pub fn joint_map_csv(map: &[JointGradient]) -> String {
 }
 
 /// The indices as CSV `factor,s1,s1_lo,s1_hi,st,st_lo,st_hi`.
-pub fn sobol_csv(r: &SobolResult) -> String {
+pub(crate) fn sobol_csv(r: &SobolResult) -> String {
     let mut table = Table::new(&[], "factor,s1,s1_lo,s1_hi,st,st_lo,st_hi".split(','));
     for i in &r.indices {
         table.row(&[
@@ -119,7 +119,7 @@ pub fn sobol_csv(r: &SobolResult) -> String {
 }
 
 /// The effects as CSV `factor,mu,mu_star,sigma`.
-pub fn morris_csv(r: &MorrisResult) -> String {
+pub(crate) fn morris_csv(r: &MorrisResult) -> String {
     let mut table = Table::new(&[], "factor,mu,mu_star,sigma".split(','));
     for e in &r.effects {
         table.row(&[

@@ -39,7 +39,7 @@ pub fn skeleton_csv(skel: &Skeleton, comments: &[String]) -> String {
 /// How the lines of a reconstruction's provenance block start: the one
 /// contract between its writer (`kind = "calibrate"`,
 /// [`crate::studies::calibrate`]) and [`provenance`].
-pub const PROVENANCE: [&str; 3] = ["RECONSTRUCTED by ", "calibrated on: ", "held out: "];
+pub(crate) const PROVENANCE: [&str; 3] = ["RECONSTRUCTED by ", "calibrated on: ", "held out: "];
 
 /// The provenance of a reconstructed skeleton: the `# RECONSTRUCTED by ...`,
 /// `# calibrated on: ...` and `# held out: ...` lines of its leading comment
@@ -133,7 +133,7 @@ pub fn parse_joint_table(bytes: &[u8], file: &Path) -> Result<Vec<JointRow>> {
 }
 
 /// Parses a finite f64 field of column `column`.
-pub fn parse_finite(s: &str, column: &str) -> std::result::Result<f64, InputError> {
+pub(crate) fn parse_finite(s: &str, column: &str) -> std::result::Result<f64, InputError> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(_) => Err(InputError::NonFinite {

@@ -501,7 +501,7 @@ fn identity(p: &Path) -> PathBuf {
 /// Reads a sidecar: the descriptors of each record it names, keyed by the
 /// record's canonical path. Refuses entries naming missing files or the
 /// same file twice.
-pub fn read_sidecar(path: &Path) -> Result<BTreeMap<PathBuf, Descriptors>> {
+pub(crate) fn read_sidecar(path: &Path) -> Result<BTreeMap<PathBuf, Descriptors>> {
     let text = read_text(path)?;
     let parsed: SidecarToml = parse_toml(&text, path)?;
     let dir = path.parent().unwrap_or(Path::new("."));

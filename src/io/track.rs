@@ -166,7 +166,7 @@ const DLC_ROWS_3: [&str; 3] = ["scorer", "bodyparts", "coords"];
 const DLC_ROWS_4: [&str; 4] = ["scorer", "individuals", "bodyparts", "coords"];
 
 /// Whether the text looks like a DeepLabCut CSV (first row starts `scorer`).
-pub fn looks_like_dlc(text: &str) -> bool {
+pub(crate) fn looks_like_dlc(text: &str) -> bool {
     text.lines()
         .map(str::trim)
         .find(|l| !l.is_empty() && !l.starts_with('#'))

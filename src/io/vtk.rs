@@ -64,7 +64,12 @@ struct Cell {
 }
 
 /// The PolyData text of sample `k` of `ws` (evaluated with `record`) on `skel`.
-pub fn sample_vtp(skel: &Skeleton, ws: &Workspace, k: usize, limits: Option<&Limits>) -> String {
+pub(crate) fn sample_vtp(
+    skel: &Skeleton,
+    ws: &Workspace,
+    k: usize,
+    limits: Option<&Limits>,
+) -> String {
     let mut first = Vec::with_capacity(skel.radials() + 1);
     let mut points = Vec::new();
     for r in 1..=skel.radials() {
@@ -179,7 +184,7 @@ pub fn sample_vtp(skel: &Skeleton, ws: &Workspace, k: usize, limits: Option<&Lim
 }
 
 /// The collection text naming `files` at `timesteps` (cycles).
-pub fn collection_pvd(files: &[String], timesteps: &[f64]) -> String {
+pub(crate) fn collection_pvd(files: &[String], timesteps: &[f64]) -> String {
     let mut out = String::from("<?xml version=\"1.0\"?>\n");
     out.push_str(
         "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",

@@ -18,17 +18,17 @@ use std::path::Path;
 pub const MAX_STEPS: usize = 1_000_000;
 /// Frames of a synthetic track (`track synth --frames`): each frame is one
 /// sample of the model, so this is [`MAX_STEPS`].
-pub const MAX_FRAMES: usize = MAX_STEPS;
+pub(crate) const MAX_FRAMES: usize = MAX_STEPS;
 /// Base samples of a Sobol design and Morris trajectories (`samples =`,
 /// `trajectories =`); each costs one model evaluation per factor or more.
 pub const MAX_SAMPLES: usize = 1 << 20;
 /// Cells of an envelope grid (the product of its axes' N).
-pub const MAX_GRID_CELLS: usize = 1_000_000;
+pub(crate) const MAX_GRID_CELLS: usize = 1_000_000;
 /// Span-wise strips of the hydro estimate (`hydro --strips`): each is one
 /// chord-wise section; the default is 20.
-pub const MAX_STRIPS: usize = 100_000;
+pub(crate) const MAX_STRIPS: usize = 100_000;
 /// Worker threads (`--threads`).
-pub const MAX_THREADS: usize = 1024;
+pub(crate) const MAX_THREADS: usize = 1024;
 /// Regions in a region file.
 pub const MAX_REGIONS: usize = 1000;
 /// Joints of a skeleton, read or generated (all radials together).
@@ -44,7 +44,7 @@ pub const MAX_JOB_BYTES: u64 = 16 << 30;
 
 /// Refuses count `n` of `item` (named as the user gave it, e.g. `--steps`)
 /// above `max`.
-pub fn check_count(item: &str, n: usize, max: usize) -> Result<()> {
+pub(crate) fn check_count(item: &str, n: usize, max: usize) -> Result<()> {
     if n > max {
         return Err(Error::setting(
             item,
@@ -92,7 +92,7 @@ fn human_bytes(b: u128) -> String {
 /// Reads file `path` whole, refusing one over [`MAX_INPUT_BYTES`] before
 /// reading it (by its size) or while reading it (a FIFO or device that
 /// never ends). The one bounded read under `io::read`.
-pub fn read_file(path: &Path) -> Result<Vec<u8>> {
+pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>> {
     use crate::error::InputError;
     let too_big = || {
         let max_mb = MAX_INPUT_BYTES >> 20;

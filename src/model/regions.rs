@@ -40,7 +40,7 @@ use std::path::PathBuf;
 
 /// Whether `name` may name a region: 1 to [`crate::error::CLIP`]
 /// characters, none a control character (names reach the terminal).
-pub fn is_region_name(name: &str) -> bool {
+pub(crate) fn is_region_name(name: &str) -> bool {
     !name.is_empty()
         && name.chars().count() <= crate::error::CLIP
         && !name.chars().any(char::is_control)
@@ -99,7 +99,7 @@ pub const RECORD_HEADER: &str = "time_s,load_N,displacement_mm";
 /// Largest accepted mean failure strain (200%). Connective tissue fails far
 /// below it, so a larger value is almost surely a percentage typed as a
 /// fraction (9.89 for 0.0989).
-pub const MAX_MEAN: f64 = 2.0;
+pub(crate) const MAX_MEAN: f64 = 2.0;
 
 /// Twice the signed area of a polygon.
 fn twice_area(p: &[[f64; 2]]) -> f64 {
@@ -360,7 +360,7 @@ impl RegionSet {
 }
 
 /// Rest midpoint of every link of `skel` in (u, v) = (x/span, (y - y_min)/chord).
-pub fn link_uv(skel: &Skeleton) -> Vec<[f64; 2]> {
+pub(crate) fn link_uv(skel: &Skeleton) -> Vec<[f64; 2]> {
     skel.links()
         .iter()
         .map(|l| {

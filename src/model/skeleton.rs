@@ -18,7 +18,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The header every joint table starts with.
-pub const JOINT_HEADER: &str = "radial,joint,x,y,z";
+pub(crate) const JOINT_HEADER: &str = "radial,joint,x,y,z";
 
 /// One row of a joint table, as read.
 #[derive(Debug, Clone, Copy, PartialEq)]

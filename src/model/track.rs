@@ -20,7 +20,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The header a tidy track starts with.
-pub const TIDY_HEADER: &str = "t,station,z";
+pub(crate) const TIDY_HEADER: &str = "t,station,z";
 
 /// One usable sample of a track.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,7 +104,7 @@ impl Track {
 
 /// The largest |z| (mm) a track may hold: 100 m, far beyond any fin, and
 /// small enough that the fit's sums of squares stay finite.
-pub const MAX_Z_MM: f64 = 1e5;
+pub(crate) const MAX_Z_MM: f64 = 1e5;
 
 /// A row as read, before validation.
 pub(crate) struct Raw {
@@ -440,7 +440,7 @@ impl DlcConfig {
     }
 
     /// The config as sidecar TOML text, with `comments` as leading `#` lines.
-    pub fn to_toml(&self, comments: &[String]) -> Result<String> {
+    pub(crate) fn to_toml(&self, comments: &[String]) -> Result<String> {
         let body = toml::to_string(self).map_err(|e| Error::setting("dlc", e.to_string()))?;
         let mut out: String = comments.iter().map(|c| format!("# {c}\n")).collect();
         out.push_str(&body);

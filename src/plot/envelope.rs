@@ -30,10 +30,10 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 /// Figure size in pixels.
-pub const SIZE: (u32, u32) = (1500, 640);
+pub(crate) const SIZE: (u32, u32) = (1500, 640);
 
 /// The envelope heatmap of one envelope.
-pub struct Heatmap<'a> {
+pub(crate) struct Heatmap<'a> {
     env: &'a Envelope,
 }
 

@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 /// The font family name figures use.
-pub const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
@@ -40,14 +40,14 @@ pub struct Sizes {
 }
 
 /// Text sizes of figures about 500 to 650 px tall.
-pub const NORMAL: Sizes = Sizes {
+pub(crate) const NORMAL: Sizes = Sizes {
     tick: 13,
     axis: 14,
     caption: 19,
 };
 
 /// Text sizes of the large maps (strain map, envelope heatmap).
-pub const LARGE: Sizes = Sizes {
+pub(crate) const LARGE: Sizes = Sizes {
     tick: 15,
     axis: 17,
     caption: 22,
@@ -181,7 +181,7 @@ pub fn heading<DB: DrawingBackend>(
 
 /// Draws [`heading`] (`title` and the `caption` line saying what is drawn)
 /// across the top of `root` and returns the area below it for the chart.
-pub fn headed<DB: DrawingBackend>(
+pub(crate) fn headed<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     caption: &str,
@@ -209,7 +209,7 @@ pub fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
 
 /// A vertical colour bar: values `range.0..range.1` upward, their colours
 /// beside the tick labels on the right.
-pub struct ColorBar<'a> {
+pub(crate) struct ColorBar<'a> {
     /// Bottom and top value.
     pub range: (f64, f64),
     /// Axis name (the unit).
@@ -306,13 +306,13 @@ pub fn tick_label(range: (f64, f64), v: f64) -> String {
 
 /// A chart with f64 axes (a planform chart: x span-wise, -y chord-wise,
 /// mm, see the module doc).
-pub type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A chart of `x` against `y` (value ranges) filling `area`, with
 /// `caption` above it (none when empty), the axis names `names` (x, y) and a light grid.
 /// Ticks are labelled by [`tick_label`], about one per 60 px across and
 /// one per 45 px up, so labels never run into each other.
-pub fn xy_chart<'a, DB: DrawingBackend>(
+pub(crate) fn xy_chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     caption: &str,
     (x, y): ((f64, f64), (f64, f64)),
@@ -401,7 +401,7 @@ pub fn planform<'a, DB: DrawingBackend>(
 
 /// Widens `x` or `y` (mm ranges) about their middle so that they fill
 /// `plot` pixels (width, height) at one scale on both axes.
-pub fn one_scale(
+pub(crate) fn one_scale(
     (mut x, mut y): ((f64, f64), (f64, f64)),
     plot: (f64, f64),
 ) -> ((f64, f64), (f64, f64)) {
@@ -416,14 +416,14 @@ pub fn one_scale(
 }
 
 /// The rest radials of `skel` as polylines (mm, root first).
-pub fn radial_lines(skel: &Skeleton) -> Vec<Vec<(f64, f64)>> {
+pub(crate) fn radial_lines(skel: &Skeleton) -> Vec<Vec<(f64, f64)>> {
     (1..=skel.radials())
         .map(|r| skel.radial_joints(r).iter().map(|q| (q.x, q.y)).collect())
         .collect()
 }
 
 /// The rest fin margin of `skel`: the last joint of each radial (mm).
-pub fn margin_line(skel: &Skeleton) -> Vec<(f64, f64)> {
+pub(crate) fn margin_line(skel: &Skeleton) -> Vec<(f64, f64)> {
     (1..=skel.radials())
         .map(|r| {
             let p = skel.rest_joint(r, skel.segments(r));
@@ -433,7 +433,7 @@ pub fn margin_line(skel: &Skeleton) -> Vec<(f64, f64)> {
 }
 
 /// Draws polylines given in mm on a planform chart.
-pub fn draw_lines<'l, DB: DrawingBackend>(
+pub(crate) fn draw_lines<'l, DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     lines: impl IntoIterator<Item = &'l Vec<(f64, f64)>>,
     style: ShapeStyle,
@@ -455,7 +455,7 @@ pub fn ring(q: &[(f64, f64); 4]) -> Vec<(f64, f64)> {
 
 /// The rest quadrilateral (mm) each link of `skel` stands for, in link
 /// order: rest joints (r, s-1), (r, s), (r+1, s), (r+1, s-1).
-pub fn link_quads(skel: &Skeleton) -> Vec<[(f64, f64); 4]> {
+pub(crate) fn link_quads(skel: &Skeleton) -> Vec<[(f64, f64); 4]> {
     skel.links()
         .iter()
         .map(|l| {
@@ -480,7 +480,7 @@ pub fn region_outline(skel: &Skeleton, polygon: &[[f64; 2]]) -> Vec<(f64, f64)> 
 /// colour from `colors`, with no outline: only a hairline of the fill
 /// colour itself, which closes anti-aliasing seams between neighbours
 /// without the moiré a contrasting outline makes on a dense mesh.
-pub fn fill_quads<DB: DrawingBackend>(
+pub(crate) fn fill_quads<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,
     quads: &[[(f64, f64); 4]],
     colors: impl IntoIterator<Item = RGBColor>,

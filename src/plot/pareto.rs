@@ -14,11 +14,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// Figure size in pixels.
-pub const SIZE: (u32, u32) = (1000, 720);
+pub(crate) const SIZE: (u32, u32) = (1000, 720);
 
 /// A gait marked on the front: its label, thrust (N) and efficiency.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Mark {
+pub(crate) struct Mark {
     /// Legend text.
     pub label: String,
     /// Mean thrust (N).
@@ -28,7 +28,7 @@ pub struct Mark {
 }
 
 /// The front figure.
-pub struct ParetoFigure<'a> {
+pub(crate) struct ParetoFigure<'a> {
     /// The front.
     pub front: &'a ParetoFront,
     /// What the gaits are of (the skeleton), for the heading.

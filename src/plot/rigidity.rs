@@ -15,7 +15,7 @@ use plotters::prelude::*;
 /// Side view of one checked radial, as in Russo et al. (2015), figure 8(d):
 /// height against horizontal distance from the root for the flat scan, the
 /// deformed scan and the fitted rigid-segment model.
-pub struct RadialFigure {
+pub(crate) struct RadialFigure {
     title: String,
     flat: Vec<(f64, f64)>,
     ct: Vec<(f64, f64)>,

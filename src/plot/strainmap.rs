@@ -237,7 +237,7 @@ impl StrainMap {
     /// The map with the colour scale `scale` (low < high, both finite), as
     /// when the maps of one study share one scale (its caption line then
     /// says so); refused otherwise.
-    pub fn with_scale(mut self, scale: (f64, f64)) -> Result<StrainMap> {
+    pub(crate) fn with_scale(mut self, scale: (f64, f64)) -> Result<StrainMap> {
         if !(scale.0.is_finite() && scale.1.is_finite() && scale.0 < scale.1) {
             return Err(Error::setting(
                 "strain map scale",
@@ -251,7 +251,9 @@ impl StrainMap {
 
     /// The smallest scale that holds the scales of all `maps` (None when
     /// `maps` is empty).
-    pub fn shared_scale<'m>(maps: impl IntoIterator<Item = &'m StrainMap>) -> Option<(f64, f64)> {
+    pub(crate) fn shared_scale<'m>(
+        maps: impl IntoIterator<Item = &'m StrainMap>,
+    ) -> Option<(f64, f64)> {
         maps.into_iter()
             .map(StrainMap::scale)
             .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))

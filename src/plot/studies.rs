@@ -24,7 +24,7 @@ use plotters::prelude::*;
 /// A figure size (px) for `panels` planforms of `skel` side by side plus
 /// `extra` px (a colour bar): 600 px of planform height, tall enough that
 /// the text beside the fin is legible at 100% zoom, under a heading.
-pub fn planform_size(skel: &Skeleton, panels: u32, extra: u32) -> (u32, u32) {
+pub(crate) fn planform_size(skel: &Skeleton, panels: u32, extra: u32) -> (u32, u32) {
     let plot_h = 600.0;
     let w = plot_h * (skel.span() * 1.04) / (skel.chord() * 1.06) + 75.0;
     (
@@ -113,7 +113,7 @@ fn planform_bar<DB: DrawingBackend>(
 }
 
 /// The per-joint gradient map on the planform.
-pub struct JointMapFigure<'a> {
+pub(crate) struct JointMapFigure<'a> {
     /// The skeleton.
     pub skeleton: &'a Skeleton,
     /// The gradients (outward slides are drawn).
@@ -169,7 +169,7 @@ impl Figure for JointMapFigure<'_> {
 }
 
 /// One panel of a strain map: a skeleton with its link peak strains.
-pub struct StrainPanel<'a> {
+pub(crate) struct StrainPanel<'a> {
     /// The skeleton.
     pub skeleton: &'a Skeleton,
     /// Peak strain of each link (fraction), in link order.
@@ -185,7 +185,7 @@ pub struct StrainPanel<'a> {
 /// Side-by-side planforms, each link filled by its peak strain (percent)
 /// as the quadrilateral it stands for, one colour scale for all panels,
 /// regions outlined, in the manner of the paper's figure 11.
-pub struct StrainMapFigure<'a> {
+pub(crate) struct StrainMapFigure<'a> {
     /// The panels.
     pub panels: Vec<StrainPanel<'a>>,
     /// Upper end of the colour scale (fraction); links above it saturate.
@@ -240,7 +240,7 @@ impl Figure for StrainMapFigure<'_> {
 }
 
 /// One curve of a line plot.
-pub struct Curve {
+pub(crate) struct Curve {
     /// Legend label.
     pub label: String,
     /// Points (x, y).
@@ -252,7 +252,7 @@ pub struct Curve {
 }
 
 /// A plain line plot with a legend.
-pub struct LinePlot {
+pub(crate) struct LinePlot {
     /// Title.
     pub title: String,
     /// The line under the title saying what is drawn.
@@ -348,7 +348,7 @@ impl Figure for LinePlot {
 }
 
 /// Sobol first-order and total indices as bars with interval whiskers.
-pub struct SobolFigure<'a> {
+pub(crate) struct SobolFigure<'a> {
     /// The result.
     pub result: &'a SobolResult,
     /// Title.
@@ -457,7 +457,7 @@ impl Figure for SobolFigure<'_> {
 }
 
 /// The Morris plane: mu* against sigma, one labelled point per factor.
-pub struct MorrisFigure<'a> {
+pub(crate) struct MorrisFigure<'a> {
     /// The result.
     pub result: &'a MorrisResult,
     /// Title.

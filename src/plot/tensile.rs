@@ -151,7 +151,7 @@ impl Figure for Curves {
 
 /// Mean failure strain (%) of each region of one species with SD error bars
 /// and the sample count above each bar.
-pub struct Bars {
+pub(crate) struct Bars {
     title: String,
     bars: Vec<(String, f64, f64, usize)>,
     y_max: f64,

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The region file written unless another is named.
-pub const OUT_FILE: &str = "regions.toml";
+pub(crate) const OUT_FILE: &str = "regions.toml";
 
 /// Tensile tests of the cross-bracing to regional failure limits (a
 /// region file), with the paper's t-test and ANOVA.

@@ -227,12 +227,12 @@ pub struct SpaceArgs {
 
 impl SpaceArgs {
     /// Whether any input is fixed, freed or tied (bounds aside).
-    pub fn shapes_the_gait(&self) -> bool {
+    pub(crate) fn shapes_the_gait(&self) -> bool {
         !self.fix.is_empty() || !self.free.is_empty() || self.delta_ratio.is_some()
     }
 
     /// Refuses a malformed or non-finite entry.
-    pub fn check_entries(&self) -> crate::error::Result<()> {
+    pub(crate) fn check_entries(&self) -> crate::error::Result<()> {
         self.fix.iter().try_for_each(Assign::check)?;
         self.bounds.iter().try_for_each(Bound::check)
     }

@@ -72,7 +72,7 @@ impl Place {
 
     /// Whether a skeleton is in memory (it stands in for any skeleton the
     /// request names).
-    pub fn holds_skeleton(&self) -> bool {
+    pub(crate) fn holds_skeleton(&self) -> bool {
         self.skeleton.is_some()
     }
 
@@ -86,7 +86,7 @@ impl Place {
     }
 
     /// The request's region set, which the question needs.
-    pub fn required_regions(&self, limits: &LimitsSpec) -> Result<RegionSet> {
+    pub(crate) fn required_regions(&self, limits: &LimitsSpec) -> Result<RegionSet> {
         self.regions(limits)?.ok_or_else(|| {
             Error::setting("regions", "name the region file of failure-strain limits")
         })

@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Samples per cycle unless given.
-pub const STEPS: usize = 100;
+pub(crate) const STEPS: usize = 100;
 
 /// Simulate one gait on a skeleton: joint trajectories, link strains and,
 /// with limits, the feasibility verdict.

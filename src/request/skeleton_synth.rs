@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// The presets `--preset` takes.
-pub const PRESETS: [&str; 4] = [
+pub(crate) const PRESETS: [&str; 4] = [
     "cownose",
     "atlantic",
     "reconstructed_cownose",

@@ -12,17 +12,17 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Gait period (s) unless given.
-pub const PERIOD_S: f64 = 1.0;
+pub(crate) const PERIOD_S: f64 = 1.0;
 /// Frames in the track unless given.
-pub const FRAMES: usize = 100;
+pub(crate) const FRAMES: usize = 100;
 /// Cycles the track spans unless given.
-pub const CYCLES: f64 = 1.0;
+pub(crate) const CYCLES: f64 = 1.0;
 /// Seed of the noise unless given.
-pub const SEED: u64 = 1;
+pub(crate) const SEED: u64 = 1;
 /// DeepLabCut layout: image scale (px per mm) unless given.
-pub const PX_PER_MM: f64 = 2.0;
+pub(crate) const PX_PER_MM: f64 = 2.0;
 /// DeepLabCut layout: image y of the rest plane (px) unless given.
-pub const ZERO_PX: f64 = 400.0;
+pub(crate) const ZERO_PX: f64 = 400.0;
 
 /// Why a DeepLabCut track cannot be made without its sidecar.
 const NEEDS_SIDECAR: &str = "--format dlc needs --dlc-config-out FILE";

@@ -108,7 +108,7 @@ fn brent_step<P: Probe>(a: &P, b: &P, c: &P, xm: f64, tol1: f64, d: f64, e: f64)
 /// Golden-section search for the largest `score` on [a, b] (a < b), until
 /// the bracket is no wider than `tol` (> 0). Returns the best of the two
 /// final interior points; `None` when `probe` returns `None`.
-pub fn golden_max<P, E>(
+pub(crate) fn golden_max<P, E>(
     probe: &mut impl FnMut(f64) -> Result<Option<P>, E>,
     score: impl Fn(&P) -> f64,
     a: f64,

@@ -9,7 +9,7 @@ use std::f64::consts::TAU;
 ///
 /// # Panics
 /// When the lengths differ or n is not a power of two (a caller's bug).
-pub fn fft_in_place(re: &mut [f64], im: &mut [f64]) {
+pub(crate) fn fft_in_place(re: &mut [f64], im: &mut [f64]) {
     let n = re.len();
     assert!(
         im.len() == n && (n <= 1 || n.is_power_of_two()),

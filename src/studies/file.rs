@@ -35,7 +35,7 @@ impl ProblemFile {
     }
 
     /// A file named in the problem under key `item`, which must exist.
-    pub fn existing(&self, item: &str, p: &Path) -> Result<PathBuf> {
+    pub(crate) fn existing(&self, item: &str, p: &Path) -> Result<PathBuf> {
         let full = self.resolve(p);
         if !full.is_file() {
             return Err(Error::input(

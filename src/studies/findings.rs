@@ -320,7 +320,7 @@ enum FindingsOnly {
 
 /// Reads a `kind = "findings"` problem file (any other kind is refused,
 /// with the file and line).
-pub fn read_findings(path: &Path) -> Result<(ProblemFile, FindingsProblem)> {
+pub(crate) fn read_findings(path: &Path) -> Result<(ProblemFile, FindingsProblem)> {
     let bytes = crate::io::read(path)?;
     let text =
         std::str::from_utf8(&bytes).map_err(|_| Error::input(path, None, InputError::NotText))?;
@@ -594,7 +594,7 @@ impl FindingsReport {
 
 /// Runs the findings check: writes `findings.json` and `findings.md` to
 /// the output folder; returns the report and the lines to show.
-pub fn run_findings(
+pub(crate) fn run_findings(
     file: &ProblemFile,
     p: &FindingsProblem,
 ) -> Result<(FindingsReport, Vec<String>)> {

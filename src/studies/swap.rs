@@ -217,7 +217,7 @@ impl SwapProblem {
 }
 
 /// Runs a swap study; returns the lines to show the user.
-pub fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
+pub(crate) fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
     p.check(lp)?;
     let dir = lp.output_dir(&p.output_dir);
     let out = OutputSet::open(&dir)?;
@@ -362,7 +362,7 @@ pub fn measure_row(
 }
 
 /// The table as CSV (strains and fractions as fractions).
-pub fn swap_csv(rows: &[SwapRow]) -> String {
+pub(crate) fn swap_csv(rows: &[SwapRow]) -> String {
     let mut table = Table::new(
         &[],
         "skeleton,inputs,peak_strain,peak_radial,peak_joint,peak_u,peak_v,area_below_5pct,max_share_of_limit,exceed_area_fraction,feasible,regions_over,paper".split(','),
@@ -389,7 +389,7 @@ pub fn swap_csv(rows: &[SwapRow]) -> String {
 }
 
 /// The table as markdown (percent).
-pub fn swap_markdown(rows: &[SwapRow], level: f64) -> String {
+pub(crate) fn swap_markdown(rows: &[SwapRow], level: f64) -> String {
     let mut out = format!(
         "| skeleton | inputs | peak strain | at link (u, v) | fin area with peak < 5% | largest strain / limit | fin area over its limit (k = {level}) | verdict | regions over | paper reports |\n|---|---|---|---|---|---|---|---|---|---|\n"
     );

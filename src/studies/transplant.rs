@@ -143,7 +143,7 @@ pub struct CaseResult {
 /// Runs `skel` under `gait` (`steps` samples per cycle) and measures its
 /// mid-span trailing edge and its strains against `set`'s limits at level
 /// `level`: one case of the study.
-pub fn run_case(
+pub(crate) fn run_case(
     label: &str,
     skel: &Skeleton,
     gait: Gait,
@@ -175,7 +175,7 @@ pub fn run_case(
 
 /// One angle of the sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SweepPoint {
+pub(crate) struct SweepPoint {
     /// alpha (deg).
     pub alpha_deg: f64,
     /// Largest feasible amplitude (mm); `null` when the skeleton was refused.
@@ -188,7 +188,7 @@ pub struct SweepPoint {
 
 /// Everything the transplant study measured.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TransplantReport {
+pub(crate) struct TransplantReport {
     /// How the transplant was built.
     pub transplant: Transplant,
     /// R, S, links, span, chord of the transplant.
@@ -307,7 +307,7 @@ fn synthetic_note(paths: &[&Path]) -> Vec<String> {
 /// Runs the transplant study: `p` read from `problem_file`, paths already
 /// resolved into `source`, `target`, `regions`; the largest feasible
 /// amplitudes (target and sweep) from `oracle`; writes to `dir`.
-pub fn run_transplant(
+pub(crate) fn run_transplant(
     p: &TransplantProblem,
     problem_file: &Path,
     paths: [&Path; 3],

@@ -13,7 +13,7 @@ use crate::synth::skeleton::{generate, SynthParams};
 use nalgebra::{Point3, Vector3};
 
 /// The command that remakes the shipped example pair.
-pub const REMAKE: &str = "raygait rigidity synth --out data/rigidity";
+pub(crate) const REMAKE: &str = "raygait rigidity synth --out data/rigidity";
 
 /// Radials of the synthetic cownose skeleton in the example pair.
 const SYNTH_RADIALS: [usize; 2] = [9, 17];

@@ -265,7 +265,7 @@ fn arc_point(poly: &[Point2<f64>], cum: &[f64], s: f64) -> Point2<f64> {
 }
 
 /// Generates a skeleton's joint chains (mm, z = 0), radial 1 at the leading edge.
-pub fn generate_chains(p: &SynthParams) -> Result<Vec<Vec<Point3<f64>>>> {
+pub(crate) fn generate_chains(p: &SynthParams) -> Result<Vec<Vec<Point3<f64>>>> {
     p.check()?;
     let (poly, tip) = p.margin();
     let mut cum = vec![0.0];

@@ -32,7 +32,7 @@ use crate::solvers::rng::SplitMix64;
 use std::path::PathBuf;
 
 /// The command that remakes the shipped set (recorded in every file).
-pub const REMAKE: &str = "raygait limits synth --out data/tensile";
+pub(crate) const REMAKE: &str = "raygait limits synth --out data/tensile";
 
 struct Design {
     key: &'static str,

@@ -227,3 +227,74 @@ fn no_library_or_binding_file_is_over_800_lines() {
         "files over 800 lines (split them by what they do): {long:?}"
     );
 }
+
+/// The documented surface of the library: `error`, `model`, `prelude` and
+/// `request` are public; every other layer is `#[doc(hidden)]`, reachable
+/// only for this repository's binary, bindings, benchmarks and tests.
+#[test]
+fn only_the_user_layers_are_documented() {
+    let lib = std::fs::read_to_string(root().join("src/lib.rs")).expect("src/lib.rs");
+    let lines: Vec<&str> = lib.lines().map(str::trim).collect();
+    let mut shown = BTreeSet::new();
+    let mut hidden = BTreeSet::new();
+    for (i, line) in lines.iter().enumerate() {
+        if let Some(name) = line
+            .strip_prefix("pub mod ")
+            .and_then(|r| r.strip_suffix(';'))
+        {
+            if i > 0 && lines[i - 1] == "#[doc(hidden)]" {
+                hidden.insert(name);
+            } else {
+                shown.insert(name);
+            }
+        }
+    }
+    let user: BTreeSet<&str> = ["error", "model", "prelude", "request"].into();
+    assert_eq!(shown, user, "documented modules");
+    let layers: BTreeSet<&str> = RANKS
+        .iter()
+        .map(|&(l, _)| l)
+        .filter(|l| !user.contains(l) && *l != "cli")
+        .collect();
+    assert_eq!(
+        hidden, layers,
+        "hidden modules are the implementation layers"
+    );
+}
+
+/// Every request's answer is a type a user can name: declared in the
+/// public `request` or `model` layers, or re-exported by the prelude.
+#[test]
+fn every_answer_type_is_public() {
+    let prelude = std::fs::read_to_string(root().join("src/prelude.rs")).expect("prelude");
+    let srcs = sources();
+    let declared_public = |name: &str| {
+        srcs.iter().any(|(m, text)| {
+            (m[0] == "request" || m[0] == "model")
+                && (text.contains(&format!("pub struct {name}"))
+                    || text.contains(&format!("pub enum {name}")))
+        })
+    };
+    let mut answers = BTreeSet::new();
+    for (m, text) in &srcs {
+        if m[0] != "request" {
+            continue;
+        }
+        for line in text.lines() {
+            if let Some(rest) = line.trim().strip_prefix("type Answer = ") {
+                let name: String = rest.chars().take_while(|c| c.is_alphanumeric()).collect();
+                answers.insert(name);
+            }
+        }
+    }
+    assert!(answers.len() >= 10, "answers found: {answers:?}");
+    for name in &answers {
+        let exported = prelude
+            .split(|c: char| !c.is_alphanumeric() && c != '_')
+            .any(|w| w == name);
+        assert!(
+            declared_public(name) || exported,
+            "the answer type {name} is neither a public request/model type nor in the prelude"
+        );
+    }
+}

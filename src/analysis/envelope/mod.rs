@@ -91,9 +91,9 @@ pub struct EnvelopeSetup {
 }
 
 /// The default X axis.
-pub const DEFAULT_X: &str = "nc:0:2:41";
+pub(crate) const DEFAULT_X: &str = "nc:0:2:41";
 /// The default Y axis.
-pub const DEFAULT_Y: &str = "ns:0:1:21";
+pub(crate) const DEFAULT_Y: &str = "ns:0:1:21";
 
 impl EnvelopeSetup {
     /// A setup with the defaults for the two files.
@@ -179,7 +179,7 @@ impl EnvelopeConfig {
     }
 
     /// Cell `k`'s grid indices (i along x, j along y): k = j*nx + i.
-    pub fn ij(&self, k: usize) -> (usize, usize) {
+    pub(crate) fn ij(&self, k: usize) -> (usize, usize) {
         (k % self.x.n, k / self.x.n)
     }
 }
@@ -640,7 +640,7 @@ impl Envelope {
 
     /// Best value of the envelope's objective per cell, `[j][i]`: the
     /// amplitude grid for the amplitude.
-    pub fn objective_grid(&self) -> Vec<Vec<Option<f64>>> {
+    pub(crate) fn objective_grid(&self) -> Vec<Vec<Option<f64>>> {
         if self.config.objective.is_hydro() {
             self.grid(|c| c.best_value)
         } else {
@@ -651,7 +651,7 @@ impl Envelope {
     /// How many solved cells' best gaits ([`Envelope::best_gaits`]) curl
     /// the margin of a radial of `s` segments past 90 deg, outside the
     /// model's domain ([`crate::model::gait::Gait::margin_curl`]).
-    pub fn curled_cells(&self, s: usize) -> usize {
+    pub(crate) fn curled_cells(&self, s: usize) -> usize {
         self.best_gaits()
             .into_iter()
             .filter(|g| {

@@ -84,7 +84,7 @@ pub const UNKNOWN_NAMES: [&str; NX] = [
 ];
 
 /// Short names accepted by `--fix` and `--bound`.
-pub const SHORT_NAMES: [&str; NX] = ["theta_max", "nc", "ns", "delta", "phase", "period"];
+pub(crate) const SHORT_NAMES: [&str; NX] = ["theta_max", "nc", "ns", "delta", "phase", "period"];
 
 /// Natural scale of each unknown (internal units): the trust-region unit,
 /// and the step used to judge identifiability. Period: a fraction of T.
@@ -227,7 +227,7 @@ impl<T: Copy> Unknowns<T> {
 }
 
 /// Index of an unknown by long or short name.
-pub fn unknown_index(name: &str) -> Result<usize> {
+pub(crate) fn unknown_index(name: &str) -> Result<usize> {
     UNKNOWN_NAMES
         .iter()
         .position(|n| *n == name)
@@ -302,7 +302,7 @@ pub struct Constraint<'a> {
 }
 
 /// Fewest cycles a track must span for the period to be fitted.
-pub const MIN_CYCLES: f64 = 1.5;
+pub(crate) const MIN_CYCLES: f64 = 1.5;
 
 /// A region binds when its worst link is within this of its limit (strain
 /// fraction: 0.1 percentage point).

@@ -47,7 +47,7 @@ pub fn noise_sd_mm(track: &Track) -> Option<f64> {
 /// Why a converged `fit` of `track` does not explain the data, or `None`
 /// when it does. `period_bounds` are the period's bounds (s) when it was
 /// fitted.
-pub fn unexplained(
+pub(crate) fn unexplained(
     track: &Track,
     fit: &FitSolution,
     period_bounds: Option<[f64; 2]>,

@@ -24,7 +24,7 @@ use nalgebra::Complex;
 use std::f64::consts::PI;
 
 /// A 2 x 2 complex matrix of a mean quadratic form Re(u^H K u).
-pub type Form = [[Complex<f64>; 2]; 2];
+pub(crate) type Form = [[Complex<f64>; 2]; 2];
 
 /// One rigid section in one harmonic.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -113,7 +113,7 @@ pub fn mean(k: &Form, u: &[Complex<f64>; 2]) -> f64 {
 }
 
 /// d Re(u^H K u) along du: Re(du^H (K + K^H) u).
-pub fn mean_derivative(k: &Form, u: &[Complex<f64>; 2], du: &[Complex<f64>; 2]) -> f64 {
+pub(crate) fn mean_derivative(k: &Form, u: &[Complex<f64>; 2], du: &[Complex<f64>; 2]) -> f64 {
     let mut s = 0.0;
     for i in 0..2 {
         for j in 0..2 {

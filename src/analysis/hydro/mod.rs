@@ -49,7 +49,7 @@ use std::f64::consts::{PI, TAU};
 use strips::Strips;
 
 /// Sea water density (kg/m^3), the default fluid.
-pub const SEA_WATER_DENSITY: f64 = 1025.0;
+pub(crate) const SEA_WATER_DENSITY: f64 = 1025.0;
 
 /// Millimetres per metre.
 const MM: f64 = 1e3;

@@ -48,7 +48,7 @@ pub struct Strip {
 
 impl Strip {
     /// Mid-chord rest y (mm).
-    pub fn y_mid(&self) -> f64 {
+    pub(crate) fn y_mid(&self) -> f64 {
         self.y_lead + 0.5 * self.chord
     }
 }

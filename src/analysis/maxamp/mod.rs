@@ -212,7 +212,7 @@ impl<'a> Model<'a> {
     }
 
     /// The target in words, e.g. `tip (radial 17)`.
-    pub fn target_label(&self) -> String {
+    pub(crate) fn target_label(&self) -> String {
         match &self.resolved {
             Resolved::Radial(r) => format!("tip (margin joint of radial {r})"),
             Resolved::Station(_) => format!("{} (chord station)", self.target),
@@ -220,12 +220,12 @@ impl<'a> Model<'a> {
     }
 
     /// Name of the region of link `l`.
-    pub fn region_name(&self, l: usize) -> &str {
+    pub(crate) fn region_name(&self, l: usize) -> &str {
         &self.region_names[self.limits.region_of[l]]
     }
 
     /// Link `l` as reports name it.
-    pub fn link_ref(&self, l: usize) -> LinkRef {
+    pub(crate) fn link_ref(&self, l: usize) -> LinkRef {
         let k = self.skel.links()[l];
         LinkRef {
             radial: k.radial,

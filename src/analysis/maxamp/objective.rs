@@ -100,12 +100,12 @@ impl Objective {
     }
 
     /// Whether the objective needs the flow (speed, frequency, density).
-    pub fn is_hydro(self) -> bool {
+    pub(crate) fn is_hydro(self) -> bool {
         self != Objective::Amplitude
     }
 
     /// Whether it is the amplitude (the default, which files leave out).
-    pub fn is_amplitude(&self) -> bool {
+    pub(crate) fn is_amplitude(&self) -> bool {
         *self == Objective::Amplitude
     }
 
@@ -122,7 +122,7 @@ impl Objective {
 
     /// The objective's value in a hydro estimate; `None` where it is
     /// undefined (no input power) or `self` is the amplitude.
-    pub fn of_estimate(self, est: &HydroEstimate) -> Option<f64> {
+    pub(crate) fn of_estimate(self, est: &HydroEstimate) -> Option<f64> {
         match self {
             Objective::Amplitude => None,
             Objective::Thrust => Some(est.thrust_n),
@@ -251,7 +251,7 @@ impl<'a> Goal<'a> {
     }
 
     /// Whether a thrust floor is set.
-    pub fn has_floor(&self) -> bool {
+    pub(crate) fn has_floor(&self) -> bool {
         self.hydro.as_ref().is_some_and(|h| h.floor.is_some())
     }
 

@@ -176,7 +176,7 @@ pub struct SobolResult {
 }
 
 /// The matrices (A, B) of a Saltelli design: N points of k coordinates each.
-pub type Design = (Vec<Vec<f64>>, Vec<Vec<f64>>);
+pub(crate) type Design = (Vec<Vec<f64>>, Vec<Vec<f64>>);
 
 /// The Saltelli design in the unit cube: (A, B), each N points of k
 /// coordinates, from points 1..=N of the 2k-dimensional Sobol sequence.

@@ -35,10 +35,10 @@ use stats::{anova, summary, welch, Anova, Summary, Welch};
 use std::path::PathBuf;
 
 /// Failure is where the load has dropped to this fraction of its peak.
-pub const FAILURE_FRACTION: f64 = 0.4;
+pub(crate) const FAILURE_FRACTION: f64 = 0.4;
 
 /// Fewest data rows a record may have.
-pub const MIN_ROWS: usize = 3;
+pub(crate) const MIN_ROWS: usize = 3;
 /// Largest strain (fraction) a record may reach: 1000%, far past any
 /// connective tissue; above it the gauge length is in the wrong unit.
 pub const MAX_STRAIN: f64 = 10.0;
@@ -610,7 +610,7 @@ impl SpeciesReport {
     /// The region file of this species: each tested site's polygon (from
     /// `sites`) with its failure-strain mean, SD and n. Validated as
     /// [`RegionSet::read`] would.
-    pub fn region_set(&self, sites: &Sites) -> Result<RegionSet> {
+    pub(crate) fn region_set(&self, sites: &Sites) -> Result<RegionSet> {
         let regions = self
             .regions
             .iter()
@@ -644,7 +644,7 @@ impl SpeciesReport {
     }
 
     /// The comment lines a region file made from this species starts with.
-    pub fn region_comments(&self, tests: &[PathBuf]) -> Vec<String> {
+    pub(crate) fn region_comments(&self, tests: &[PathBuf]) -> Vec<String> {
         let mut c = vec![
             format!(
                 "Regional failure-strain limits of `{}` from tensile tests, made by `raygait limits`.",
@@ -750,7 +750,7 @@ impl LimitsReport {
 }
 
 /// A p-value for people: 4 decimals, or scientific below 1e-4.
-pub fn format_p(p: f64) -> String {
+pub(crate) fn format_p(p: f64) -> String {
     if p < 1e-4 {
         format!("{p:.2e}")
     } else {

@@ -149,7 +149,7 @@ impl SpecimenBox {
 
 /// One sampled dimension.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Dim {
+pub(crate) struct Dim {
     /// Specimen whose skeleton it shapes.
     pub specimen: String,
     /// Generator parameter.
@@ -231,7 +231,7 @@ pub struct Chosen {
 
 /// Everything the run found (`calibrate.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct CalibrateReport {
+pub(crate) struct CalibrateReport {
     /// The sampled box.
     pub dims: Vec<Dim>,
     /// Seed.
@@ -499,7 +499,7 @@ fn command(name: &str, b: &SpecimenBox, sp: &SynthParams) -> String {
 
 /// Samples the box and evaluates every finding at each sample, in
 /// parallel, reporting finished samples to `progress`; writes nothing.
-pub fn evaluate_calibration(
+pub(crate) fn evaluate_calibration(
     file: &ProblemFile,
     p: &CalibrateProblem,
     progress: OnProgress<'_>,
@@ -619,7 +619,7 @@ pub fn evaluate_calibration(
 /// `calibrate.md`, the `robustness` figure (`.svg`, `.png`) and the chosen
 /// sample's skeletons (`<specimen>.csv`) to the output folder; returns the
 /// lines to show.
-pub fn run_calibrate(
+pub(crate) fn run_calibrate(
     file: &ProblemFile,
     p: &CalibrateProblem,
     progress: OnProgress<'_>,

@@ -657,7 +657,7 @@ fn tally(
 /// Runs the study: writes `coverage.json`, `coverage.csv`,
 /// `replicates.csv` and `coverage.md` to the output folder; returns the
 /// lines to show.
-pub fn run_coverage(
+pub(crate) fn run_coverage(
     file: &ProblemFile,
     p: &CoverageProblem,
     progress: OnProgress<'_>,

@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 impl CoverageReport {
     /// The coverage table as CSV, one row per skeleton, method and
     /// parameter.
-    pub fn coverage_csv(&self) -> String {
+    pub(crate) fn coverage_csv(&self) -> String {
         let mut table = Table::new(
             &[],
             "skeleton,method,parameter,with_interval,without_interval,covered,coverage,se"
@@ -33,7 +33,7 @@ impl CoverageReport {
     /// Every fit of every replicate as CSV: its truth, noise and seeds,
     /// status (or `error`), time, and per unknown the estimate, the
     /// interval ends and 0/1 covered (empty without an interval).
-    pub fn replicates_csv(&self) -> String {
+    pub(crate) fn replicates_csv(&self) -> String {
         let mut header: Vec<String> = "skeleton,replicate,method,noise,track_seed,boot_seed"
             .split(',')
             .map(String::from)
