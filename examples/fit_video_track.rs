@@ -75,11 +75,11 @@ fn run() -> std::result::Result<(), Box<dyn std::error::Error>> {
     );
 
     // Headroom: the largest feasible theta_max with the fitted Nc, Ns, delta.
-    let space = GaitSpace::new()
+    let space = GaitSpace::builder()
         .fix(Param::Nc, f.nc)
         .fix(Param::Ns, f.ns)
-        .fix(Param::Delta, f.delta_deg)
-        .free(Param::ThetaMax, 0.0..=10.0)
+        .fix(Param::Delta, Deg(f.delta_deg))
+        .free(Param::ThetaMax, Deg(0.0)..=Deg(10.0))
         .build()?;
     let model = MaxAmpModel::new(&skel, &limits, Target::Tip)?;
     let best = maximize(&model, &space, &MaxAmpSettings::default())?;

@@ -57,11 +57,11 @@
 //! assert!(verdict.feasible);
 //!
 //! // maxamp: the largest feasible theta_max with the gait's Nc, Ns, delta.
-//! let space = GaitSpace::new()
+//! let space = GaitSpace::builder()
 //!     .fix(Param::Nc, 0.2)
 //!     .fix(Param::Ns, 0.2)
-//!     .fix(Param::Delta, 0.5)
-//!     .free(Param::ThetaMax, 0.0..=10.0)
+//!     .fix(Param::Delta, Deg(0.5))
+//!     .free(Param::ThetaMax, Deg(0.0)..=Deg(10.0))
 //!     .build()?;
 //! let model = MaxAmpModel::new(&skel, &limits, Target::Tip)?;
 //! let best = maximize(&model, &space, &MaxAmpSettings::default())?;

@@ -13,3 +13,4 @@ pub use crate::model::kinematics::{evaluate, EvalOptions, Stations, Workspace};
 pub use crate::model::regions::{Limits, RegionSet, Verdict};
 pub use crate::model::skeleton::{Skeleton, SkeletonOptions};
 pub use crate::model::track::Track;
+pub use crate::model::units::{Deg, Rad};

@@ -8,6 +8,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::gait::{Gait, N_PARAMS};
+use crate::model::units::Quantity;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -306,60 +307,160 @@ impl GaitSpace {
 }
 
 impl GaitSpace {
-    /// The default space (see the type's doc), to be narrowed with
-    /// [`GaitSpace::fix`], [`GaitSpace::free`], [`GaitSpace::delta_ratio`]
-    /// and [`GaitSpace::phase`], then checked by [`GaitSpace::build`].
+    /// A builder from the default space (see the type's doc), to be
+    /// narrowed with [`GaitSpaceBuilder::fix`], [`GaitSpaceBuilder::free`],
+    /// [`GaitSpaceBuilder::delta_ratio`] and [`GaitSpaceBuilder::phase`],
+    /// then checked by [`GaitSpaceBuilder::build`]. Angles are given as
+    /// [`Deg`](crate::model::units::Deg) or [`Rad`](crate::model::units::Rad), Nc and Ns as plain numbers.
     ///
     /// ```
     /// use raygait::analysis::space::{GaitSpace, Param};
-    /// let space = GaitSpace::new()
+    /// use raygait::model::units::{Deg, Rad};
+    /// let space = GaitSpace::builder()
     ///     .fix(Param::Nc, 0.2)
     ///     .fix(Param::Ns, 0.2)
-    ///     .free(Param::ThetaMax, 0.0..=5.0)
+    ///     .free(Param::ThetaMax, Deg(0.0)..=Deg(5.0))
     ///     .delta_ratio(0.5 / 1.45)
     ///     .build()?;
     /// assert_eq!(space.free_params(), vec![Param::ThetaMax]);
     /// assert!((space.hi[0] - 5f64.to_radians()).abs() < 1e-15);
-    /// assert!(GaitSpace::new().free(Param::ThetaMax, 5.0..=1.0).build().is_err());
+    /// let free = |lo, hi| GaitSpace::builder().free(Param::ThetaMax, Deg(lo)..=Deg(hi)).build();
+    /// assert!(free(5.0, 1.0).is_err());
+    /// // An angle given as a plain number, or Nc as an angle, is refused.
+    /// assert!(GaitSpace::builder().fix(Param::Delta, 0.5).build().is_err());
+    /// assert!(GaitSpace::builder().fix(Param::Nc, Rad(0.2)).build().is_err());
     /// # Ok::<(), raygait::error::Error>(())
     /// ```
-    pub fn new() -> GaitSpace {
-        GaitSpace::default()
+    pub fn builder() -> GaitSpaceBuilder {
+        GaitSpaceBuilder {
+            space: GaitSpace::default(),
+            fault: None,
+        }
+    }
+}
+
+/// A [`GaitSpace`] being set up in code (see [`GaitSpace::builder`]). It
+/// keeps the first value given in the wrong kind of unit, which
+/// [`GaitSpaceBuilder::build`] refuses.
+#[derive(Debug, Clone)]
+pub struct GaitSpaceBuilder {
+    space: GaitSpace,
+    fault: Option<(String, String)>,
+}
+
+impl GaitSpaceBuilder {
+    /// `q` in library units, if its kind is `p`'s (an angle for theta_max
+    /// and delta, a plain number for Nc and Ns); else the fault is kept
+    /// under `item` and 0 returned.
+    fn internal(&mut self, item: &str, p: Param, q: Quantity) -> f64 {
+        if q.is_angle() == p.is_angle() {
+            return q.internal();
+        }
+        let reason = if p.is_angle() {
+            "is an angle: give it as Deg(..) or Rad(..), not a plain number"
+        } else {
+            "is a plain number (a wave count), not an angle: give it without Deg or Rad"
+        };
+        self.fault
+            .get_or_insert_with(|| (format!("{item}.{}", p.name()), reason.to_string()));
+        0.0
     }
 
-    /// Holds `p` at `value` (edge units: degrees for theta_max and delta).
-    pub fn fix(mut self, p: Param, value: f64) -> GaitSpace {
-        self.free[p.index()] = false;
-        self.value[p.index()] = p.to_internal(value);
+    /// Holds `p` at `value`: [`Deg`](crate::model::units::Deg) or [`Rad`](crate::model::units::Rad) for theta_max and delta, a
+    /// plain number for Nc and Ns.
+    pub fn fix(mut self, p: Param, value: impl Into<Quantity>) -> GaitSpaceBuilder {
+        let v = self.internal("fix", p, value.into());
+        self.space.free[p.index()] = false;
+        self.space.value[p.index()] = v;
         self
     }
 
-    /// Frees `p` over `range` (edge units: degrees for theta_max and delta).
-    pub fn free(mut self, p: Param, range: std::ops::RangeInclusive<f64>) -> GaitSpace {
+    /// Frees `p` over `range` (units as [`GaitSpaceBuilder::fix`]).
+    pub fn free<Q: Into<Quantity>>(
+        mut self,
+        p: Param,
+        range: std::ops::RangeInclusive<Q>,
+    ) -> GaitSpaceBuilder {
+        let (lo, hi) = range.into_inner();
         let i = p.index();
-        self.free[i] = true;
-        self.lo[i] = p.to_internal(*range.start());
-        self.hi[i] = p.to_internal(*range.end());
+        self.space.free[i] = true;
+        self.space.lo[i] = self.internal("free", p, lo.into());
+        self.space.hi[i] = self.internal("free", p, hi.into());
         self
     }
 
     /// Ties delta to theta_max: delta = `ratio` * theta_max (delta is then
     /// neither free nor fixed).
-    pub fn delta_ratio(mut self, ratio: f64) -> GaitSpace {
-        self.delta_ratio = Some(ratio);
-        self.free[Param::Delta.index()] = false;
+    pub fn delta_ratio(mut self, ratio: f64) -> GaitSpaceBuilder {
+        self.space.delta_ratio = Some(ratio);
+        self.space.free[Param::Delta.index()] = false;
         self
     }
 
     /// Sets the phase offset (cycles).
-    pub fn phase(mut self, cycles: f64) -> GaitSpace {
-        self.phase = cycles;
+    pub fn phase(mut self, cycles: f64) -> GaitSpaceBuilder {
+        self.space.phase = cycles;
         self
     }
 
-    /// The space, once [`GaitSpace::validate`] accepts it.
+    /// The space, once every value had its input's kind of unit and
+    /// [`GaitSpace::validate`] accepts it.
     pub fn build(self) -> Result<GaitSpace> {
-        self.validate()?;
-        Ok(self)
+        if let Some((item, reason)) = self.fault {
+            return Err(Error::setting(item, reason));
+        }
+        self.space.validate()?;
+        Ok(self.space)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::units::{Deg, Rad};
+
+    #[test]
+    fn delta_in_degrees_or_radians_gives_the_same_space() {
+        let with = |delta: Quantity| {
+            GaitSpace::builder()
+                .fix(Param::Delta, delta)
+                .build()
+                .expect("a valid space")
+        };
+        let (deg, rad) = (with(Deg(0.5).into()), with(Rad(0.5f64.to_radians()).into()));
+        assert_eq!(deg, rad);
+        // Hand-checked: 0.5 deg = pi/360 rad, the rest the default space.
+        assert!((deg.value[3] - std::f64::consts::PI / 360.0).abs() < 1e-18);
+        assert_eq!(deg.free, [true, true, true, false]);
+        assert_eq!((deg.lo[1], deg.hi[1]), (0.0, 2.5));
+        assert_eq!(deg.hi[0], 10f64.to_radians());
+        // The same space as the file form, degrees.
+        let spec = SpaceSpec {
+            fix: [("delta".to_string(), 0.5)].into(),
+            ..SpaceSpec::default()
+        };
+        assert_eq!(spec.space().expect("valid"), deg);
+    }
+
+    #[test]
+    fn a_value_of_the_wrong_kind_is_refused_at_build_naming_the_input() {
+        let e = GaitSpace::builder()
+            .fix(Param::ThetaMax, 1.0)
+            .build()
+            .expect_err("theta_max as a plain number");
+        let text = e.to_string();
+        assert!(text.contains("fix.theta_max") && text.contains("Deg"), "{text}");
+        let e = GaitSpace::builder()
+            .free(Param::Nc, Deg(0.0)..=Deg(1.0))
+            .build()
+            .expect_err("nc as an angle");
+        assert!(e.to_string().contains("free.nc"), "{e}");
+        // The first fault is the one named.
+        let e = GaitSpace::builder()
+            .fix(Param::Delta, 0.5)
+            .fix(Param::Ns, Rad(0.1))
+            .build()
+            .expect_err("two faults");
+        assert!(e.to_string().contains("fix.delta"), "{e}");
     }
 }

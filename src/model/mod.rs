@@ -15,5 +15,6 @@ pub mod limits;
 pub mod regions;
 pub mod skeleton;
 pub mod track;
+pub mod units;
 
 mod fastmath;

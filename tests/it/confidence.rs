@@ -12,17 +12,18 @@ use raygait::analysis::maxamp::{
 };
 use raygait::model::kinematics::{EvalOptions, Workspace};
 use raygait::model::regions::{Limits, RegionSet};
+use raygait::model::units::Deg;
 use raygait::Skeleton;
 use statrs::distribution::{ContinuousCDF, Normal};
 use std::path::Path;
 
 /// theta_max free in [0, hi_deg], Nc, Ns fixed, delta tied to theta_max.
 fn theta_space(nc: f64, ns: f64, ratio: f64, hi_deg: f64) -> GaitSpace {
-    GaitSpace::new()
+    GaitSpace::builder()
         .fix(Param::Nc, nc)
         .fix(Param::Ns, ns)
         .delta_ratio(ratio)
-        .free(Param::ThetaMax, 0.0..=hi_deg)
+        .free(Param::ThetaMax, Deg(0.0)..=Deg(hi_deg))
         .build()
         .expect("space")
 }
@@ -260,10 +261,10 @@ fn confidence_outside_the_open_unit_interval_is_refused() {
         );
     }
     // Nc free as well: refused, not approximated.
-    let both = GaitSpace::new()
+    let both = GaitSpace::builder()
         .fix(Param::Ns, 0.2)
         .free(Param::Nc, 0.0..=1.0)
-        .free(Param::ThetaMax, 0.0..=10.0)
+        .free(Param::ThetaMax, Deg(0.0)..=Deg(10.0))
         .build()
         .expect("space");
     let e = largest_theta_at_confidence(&model, &both, &exact(), 0.9, &s, &fs)

@@ -4,11 +4,12 @@
 
 use crate::common::{raygait, shipped, skeleton};
 use raygait::analysis::maxamp::{
-    largest_theta, maximize, GaitSpace, MaxAmpSettings, Model, Param, Status, Target,
+    largest_theta, maximize, GaitSpace, GaitSpaceBuilder, MaxAmpSettings, Model, Param, Status, Target,
 };
 use raygait::model::gait::Gait;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::{Limits, RegionSet};
+use raygait::model::units::Deg;
 use raygait::solvers::rng::SplitMix64;
 use raygait::solvers::sqp::{minimize, SqpPoint, SqpProblem, SqpSettings, SqpStatus};
 use raygait::Skeleton;
@@ -17,7 +18,7 @@ fn regions(name: &str) -> RegionSet {
     RegionSet::read(&shipped(&format!("data/regions/{name}.toml"))).expect("regions")
 }
 
-fn space(sp: GaitSpace) -> GaitSpace {
+fn space(sp: GaitSpaceBuilder) -> GaitSpace {
     sp.build().expect("space")
 }
 
@@ -73,8 +74,8 @@ fn largest_theta_matches_a_dense_scan() {
         let limits = Limits::new(&skel, &set, 0.0).unwrap();
         let model = Model::new(&skel, &limits, Target::Tip).unwrap();
         let sp = space(match ratio {
-            Some(r) => GaitSpace::new().delta_ratio(r),
-            None => GaitSpace::new(),
+            Some(r) => GaitSpace::builder().delta_ratio(r),
+            None => GaitSpace::builder(),
         });
         let x = [0.0, nc, ns, delta_deg.to_radians()];
         let hi = 10f64.to_radians();
@@ -117,7 +118,7 @@ fn largest_theta_refuses_nothing_but_reports_an_infeasible_lower_bound() {
     let limits = Limits::new(&skel, &set, 0.0).unwrap();
     let model = Model::new(&skel, &limits, Target::Tip).unwrap();
     // A static curl of 6 degrees per joint tears the fin before it flaps.
-    let sp = space(GaitSpace::new().fix(Param::Delta, 6.0));
+    let sp = space(GaitSpace::builder().fix(Param::Delta, Deg(6.0)));
     let mut ws = Workspace::uniform(&skel, 100, EvalOptions::default()).unwrap();
     let x = [0.0, 0.2, 0.2, 6f64.to_radians()];
     let got = largest_theta(
@@ -163,7 +164,7 @@ fn maximize_matches_a_brute_force_scan_over_ns() {
     let limits = Limits::new(&skel, &set, 0.0).unwrap();
     let model = Model::new(&skel, &limits, Target::Tip).unwrap();
     let sp = space(
-        GaitSpace::new()
+        GaitSpace::builder()
             .fix(Param::Nc, 0.2)
             .free(Param::Ns, 0.0..=0.5),
     );
@@ -203,7 +204,7 @@ fn maximize_matches_a_brute_force_scan_with_delta_tied_at_a_station() {
     let limits = Limits::new(&skel, &set, 0.0).unwrap();
     let model = Model::new(&skel, &limits, Target::Station(0.8)).unwrap();
     let sp = space(
-        GaitSpace::new()
+        GaitSpace::builder()
             .fix(Param::Nc, 0.2)
             .free(Param::Ns, 0.0..=0.6)
             .delta_ratio(0.3448),
@@ -231,10 +232,10 @@ fn maximize_with_delta_free_keeps_it_at_zero() {
     let limits = Limits::new(&skel, &set, 0.0).unwrap();
     let model = Model::new(&skel, &limits, Target::Tip).unwrap();
     let sp = space(
-        GaitSpace::new()
+        GaitSpace::builder()
             .fix(Param::Nc, 0.2)
             .fix(Param::Ns, 0.2)
-            .free(Param::Delta, 0.0..=3.0),
+            .free(Param::Delta, Deg(0.0)..=Deg(3.0)),
     );
     let got = maximize(&model, &sp, &MaxAmpSettings::default()).unwrap();
     assert_eq!(got.status, Status::Solved);
@@ -258,7 +259,7 @@ fn maximize_matches_a_brute_force_grid_over_nc_and_ns() {
     let limits = Limits::new(&skel, &set, 0.0).unwrap();
     let model = Model::new(&skel, &limits, Target::Tip).unwrap();
     let sp = space(
-        GaitSpace::new()
+        GaitSpace::builder()
             .free(Param::Nc, 0.3..=0.8)
             .free(Param::Ns, 0.0..=0.6),
     );
@@ -294,8 +295,8 @@ fn maximize_with_theta_fixed_keeps_every_limit() {
     let limits = Limits::new(&skel, &set, 0.0).unwrap();
     let model = Model::new(&skel, &limits, Target::Tip).unwrap();
     let sp = space(
-        GaitSpace::new()
-            .fix(Param::ThetaMax, 1.6)
+        GaitSpace::builder()
+            .fix(Param::ThetaMax, Deg(1.6))
             .free(Param::Nc, 0.0..=1.0)
             .free(Param::Ns, 0.0..=1.0),
     );
@@ -326,7 +327,7 @@ fn a_stricter_level_never_enlarges_the_answer() {
     let skel = skeleton("cownose");
     let set = regions("cownose");
     let s = MaxAmpSettings::default();
-    let sp = space(GaitSpace::new());
+    let sp = space(GaitSpace::builder());
     let mut ws = Workspace::uniform(&skel, 100, EvalOptions::default()).unwrap();
     let levels = [-0.5, 0.0, 0.5, 1.0, 2.0];
     let limits: Vec<Limits> = levels
@@ -356,7 +357,7 @@ fn a_stricter_level_never_enlarges_the_answer() {
             maximize(
                 m,
                 &space(
-                    GaitSpace::new()
+                    GaitSpace::builder()
                         .free(Param::Nc, 0.0..=0.5)
                         .free(Param::Ns, 0.0..=0.5),
                 ),

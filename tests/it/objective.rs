@@ -11,6 +11,7 @@ use raygait::analysis::maxamp::{
 };
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::Limits;
+use raygait::model::units::Deg;
 use raygait::solvers::rng::SplitMix64;
 use raygait::synth::skeleton::{generate, SynthParams};
 use raygait::Skeleton;
@@ -49,13 +50,13 @@ fn every_objective_gradient_matches_central_differences() {
     // Nc stays below 0.6: a faster chord-wise wave makes the input power
     // negative, where the efficiency is undefined.
     let spaces = [
-        GaitSpace::new()
-            .free(Param::ThetaMax, 0.0..=6.0)
+        GaitSpace::builder()
+            .free(Param::ThetaMax, Deg(0.0)..=Deg(6.0))
             .free(Param::Nc, 0.0..=0.6)
             .free(Param::Ns, 0.0..=1.0)
-            .free(Param::Delta, 0.0..=3.0),
-        GaitSpace::new()
-            .free(Param::ThetaMax, 0.0..=6.0)
+            .free(Param::Delta, Deg(0.0)..=Deg(3.0)),
+        GaitSpace::builder()
+            .free(Param::ThetaMax, Deg(0.0)..=Deg(6.0))
             .free(Param::Nc, 0.0..=0.6)
             .fix(Param::Ns, 0.3)
             .delta_ratio(0.3448),
@@ -119,8 +120,8 @@ fn hydro_objectives_beat_a_brute_force_scan_of_the_feasible_gaits() {
     let skel = small_fin();
     let limits = Limits::uniform(&skel, 0.05);
     let model = Model::new(&skel, &limits, Target::Tip).unwrap();
-    let space = GaitSpace::new()
-        .free(Param::ThetaMax, 0.0..=8.0)
+    let space = GaitSpace::builder()
+        .free(Param::ThetaMax, Deg(0.0)..=Deg(8.0))
         .free(Param::Nc, 0.0..=1.0)
         .fix(Param::Ns, 0.2)
         .delta_ratio(0.3448)
@@ -177,7 +178,7 @@ fn the_default_objective_is_the_amplitude_search_unchanged() {
         raygait::model::regions::RegionSet::read(&shipped("data/regions/cownose.toml")).unwrap();
     let limits = Limits::new(&skel, &set, 0.0).unwrap();
     let model = Model::new(&skel, &limits, Target::Tip).unwrap();
-    let space = GaitSpace::new()
+    let space = GaitSpace::builder()
         .free(Param::Nc, 0.0..=1.0)
         .free(Param::Ns, 0.0..=0.6)
         .build()

@@ -10,6 +10,7 @@ use raygait::analysis::maxamp::{
     maximize_goal, pareto_front, GaitSpace, Goal, MaxAmpSettings, Model, Objective, Param, Target,
 };
 use raygait::model::gait::Gait;
+use raygait::model::units::Deg;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::Limits;
 use raygait::synth::skeleton::{generate, SynthParams};
@@ -30,8 +31,8 @@ fn flow() -> FlowConditions {
 
 /// theta_max and Nc free, Ns fixed, delta tied: a space a scan can cover.
 fn space() -> GaitSpace {
-    GaitSpace::new()
-        .free(Param::ThetaMax, 0.0..=6.0)
+    GaitSpace::builder()
+        .free(Param::ThetaMax, Deg(0.0)..=Deg(6.0))
         .free(Param::Nc, 0.0..=0.6)
         .fix(Param::Ns, 0.3)
         .delta_ratio(0.3)

@@ -152,11 +152,11 @@ impl ConfidenceSolution {
 /// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;
 /// let limits = Limits::new(&skel, &regions, 0.0)?;
 /// let model = MaxAmpModel::new(&skel, &limits, Target::Tip)?;
-/// let space = GaitSpace::new()
+/// let space = GaitSpace::builder()
 ///     .fix(Param::Nc, 0.2)
 ///     .fix(Param::Ns, 0.2)
 ///     .delta_ratio(0.5 / 1.45)
-///     .free(Param::ThetaMax, 0.0..=10.0)
+///     .free(Param::ThetaMax, Deg(0.0)..=Deg(10.0))
 ///     .build()?;
 /// let exact = vec![vec![0.0; 5]; 5];
 /// let (s, fs) = (MaxAmpSettings::default(), FeasibilitySettings::default());

@@ -71,7 +71,7 @@ mod report;
 mod search;
 mod theta;
 
-pub use crate::analysis::space::{GaitSpace, Param, SpaceSpec};
+pub use crate::analysis::space::{GaitSpace, GaitSpaceBuilder, Param, SpaceSpec};
 pub use confidence::{largest_theta_at_confidence, ConfidenceKeys, ConfidenceSolution};
 pub use objective::{best_on_interval, Goal, HydroSummary, Objective};
 pub use oracle::MaxampOracle;

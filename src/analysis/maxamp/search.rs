@@ -131,6 +131,7 @@ struct Candidate {
 /// use raygait::model::regions::Verdict;
 /// use raygait::analysis::maxamp::{Param, GaitSpace, MaxAmpSettings, Model, Target};
 /// use raygait::model::regions::{Limits, RegionSet};
+/// use raygait::model::units::Deg;
 /// use raygait::io::skeleton::read_skeleton;
 /// use raygait::model::skeleton::SkeletonOptions;
 /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -138,11 +139,11 @@ struct Candidate {
 /// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;
 /// let limits = Limits::new(&skel, &regions, 0.0)?;
 /// let model = Model::new(&skel, &limits, Target::Tip)?;
-/// let space = GaitSpace::new()
+/// let space = GaitSpace::builder()
 ///     .fix(Param::Nc, 0.2)
 ///     .fix(Param::Ns, 0.2)
-///     .fix(Param::Delta, 0.5)
-///     .free(Param::ThetaMax, 0.0..=10.0)
+///     .fix(Param::Delta, Deg(0.5))
+///     .free(Param::ThetaMax, Deg(0.0)..=Deg(10.0))
 ///     .build()?;
 /// let settings = MaxAmpSettings { steps: 40, ..MaxAmpSettings::default() };
 /// let best = maximize(&model, &space, &settings)?;
@@ -247,6 +248,7 @@ impl PointSolver<'_> {
 /// use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 /// use raygait::analysis::maxamp::{Param, GaitSpace, MaxAmpSettings, Model, Target};
 /// use raygait::model::regions::{Limits, RegionSet};
+/// use raygait::model::units::Deg;
 /// use raygait::io::skeleton::read_skeleton;
 /// use raygait::model::skeleton::SkeletonOptions;
 /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -254,11 +256,11 @@ impl PointSolver<'_> {
 /// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;
 /// let limits = Limits::new(&skel, &regions, 0.0)?;
 /// let model = Model::new(&skel, &limits, Target::Tip)?;
-/// let space = GaitSpace::new()
+/// let space = GaitSpace::builder()
 ///     .fix(Param::Nc, 0.2)
 ///     .fix(Param::Ns, 0.2)
-///     .fix(Param::Delta, 0.5)
-///     .free(Param::ThetaMax, 0.0..=10.0)
+///     .fix(Param::Delta, Deg(0.5))
+///     .free(Param::ThetaMax, Deg(0.0)..=Deg(10.0))
 ///     .build()?;
 /// let settings = MaxAmpSettings { steps: 40, ..MaxAmpSettings::default() };
 /// let flow = FlowConditions::sea_water(0.5, 1.0);

@@ -79,11 +79,11 @@ impl bracket::Probe for Probe {
 /// let regions = RegionSet::read(&root.join("data/regions/cownose.toml"))?;
 /// let limits = Limits::new(&skel, &regions, 0.0)?;
 /// let model = MaxAmpModel::new(&skel, &limits, Target::Tip)?;
-/// let space = GaitSpace::new()
+/// let space = GaitSpace::builder()
 ///     .fix(Param::Nc, 0.2)
 ///     .fix(Param::Ns, 0.2)
-///     .fix(Param::Delta, 0.5)
-///     .free(Param::ThetaMax, 0.0..=10.0)
+///     .fix(Param::Delta, Deg(0.5))
+///     .free(Param::ThetaMax, Deg(0.0)..=Deg(10.0))
 ///     .build()?;
 /// let s = MaxAmpSettings::default();
 /// let mut ws = Workspace::uniform(&skel, s.steps, EvalOptions::default())?;
