@@ -2,7 +2,7 @@
 //! 100 samples per cycle, on all cores: the cells alone, and the whole run
 //! (cells, checkpoint, JSON, CSV and heatmap).
 use criterion::{criterion_group, criterion_main, Criterion};
-use raygait::analysis::envelope::{EnvelopeSetup, Study};
+use raygait::analysis::envelope::{EnvelopeSetup, Study, DEFAULT_X, DEFAULT_Y};
 use raygait::request::envelope::sweep as envelope;
 use std::hint::black_box;
 use std::path::Path;
@@ -13,8 +13,8 @@ fn bench(c: &mut Criterion) {
         root.join("data/skeletons/cownose.csv"),
         root.join("data/regions/cownose.toml"),
     );
-    setup.x = "nc:0:2:41".into();
-    setup.y = "ns:0:1:21".into();
+    setup.x = DEFAULT_X;
+    setup.y = DEFAULT_Y;
     let study = Study::new(&setup, root).expect("study");
     let all: Vec<usize> = (0..study.config.cells()).collect();
     let mut g = c.benchmark_group("envelope");

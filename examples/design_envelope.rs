@@ -11,7 +11,7 @@
 //! regions at level k = 0 (the mean failure strain). A larger k (limits at
 //! mean - k*SD) is the designer's safety margin; see docs/guide-robot-fin.md.
 
-use raygait::analysis::envelope::{Demand, Envelope, EnvelopeSetup, Study};
+use raygait::analysis::envelope::{Axis, Demand, Envelope, EnvelopeSetup, Study};
 use raygait::io::envelope::{FORMAT, VERSION};
 use raygait::io::{fnv1a64, read};
 use raygait::prelude::*;
@@ -46,8 +46,8 @@ fn run() -> std::result::Result<(), Box<dyn std::error::Error>> {
 
     // Nc from 0 to 2 in 9 steps, Ns from 0 to 1 in 5, delta fixed at 0.5 deg.
     let mut setup = EnvelopeSetup::new(skel_path.clone(), regions_path.clone());
-    setup.x = "nc:0:2:9".into();
-    setup.y = "ns:0:1:5".into();
+    setup.x = Axis::new(Param::Nc, 0.0, 2.0, 9)?;
+    setup.y = Axis::new(Param::Ns, 0.0, 1.0, 5)?;
     setup.fix.insert("delta".into(), 0.5);
     setup.level = level;
     let study = Study::from_loaded(&setup, skel, warnings, regions, checksums)?;
@@ -67,11 +67,11 @@ fn run() -> std::result::Result<(), Box<dyn std::error::Error>> {
     let c = &envelope.config;
     print!("{:>8}", "Ns \\ Nc");
     for i in 0..c.x.n {
-        print!("{:>7.2}", c.x.value(i));
+        print!("{:>7.2}", c.x.value(i).user());
     }
     println!();
     for (j, row) in envelope.theta_grid().iter().enumerate().rev() {
-        print!("{:>8.2}", c.y.value(j));
+        print!("{:>8.2}", c.y.value(j).user());
         for v in row {
             match v {
                 Some(t) => print!("{t:>7.2}"),

@@ -106,7 +106,7 @@ fn grid<'py>(
 
 /// An axis as its input's name and its values.
 fn axis<'py>(py: Python<'py>, a: &Axis) -> (&'static str, Bound<'py, PyArray1<f64>>) {
-    let values: Vec<f64> = (0..a.n).map(|i| a.value(i)).collect();
+    let values: Vec<f64> = (0..a.n).map(|i| a.value(i).user()).collect();
     (a.param.name(), values.into_pyarray(py))
 }
 

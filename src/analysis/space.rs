@@ -449,7 +449,10 @@ mod tests {
             .build()
             .expect_err("theta_max as a plain number");
         let text = e.to_string();
-        assert!(text.contains("fix.theta_max") && text.contains("Deg"), "{text}");
+        assert!(
+            text.contains("fix.theta_max") && text.contains("Deg"),
+            "{text}"
+        );
         let e = GaitSpace::builder()
             .free(Param::Nc, Deg(0.0)..=Deg(1.0))
             .build()

@@ -158,8 +158,8 @@ impl Heatmap<'_> {
         grid: &[Vec<Option<f64>>],
     ) -> std::result::Result<(), String> {
         let c = &self.env.config;
-        let xs: Vec<f64> = (0..c.x.n).map(|i| c.x.value(i)).collect();
-        let ys: Vec<f64> = (0..c.y.n).map(|j| c.y.value(j)).collect();
+        let xs: Vec<f64> = (0..c.x.n).map(|i| c.x.value(i).user()).collect();
+        let ys: Vec<f64> = (0..c.y.n).map(|j| c.y.value(j).user()).collect();
         let half = |v: &[f64]| {
             if v.len() > 1 {
                 0.5 * (v[1] - v[0])

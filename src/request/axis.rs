@@ -35,8 +35,18 @@ impl GridAxis {
     /// The axis, checked; `flag` (`x` or `y`) labels errors.
     pub fn axis(&self, flag: &str) -> Result<Axis> {
         match self {
-            GridAxis::Given(a) => Axis::parse(&a.spec(), flag).map(|_| *a),
+            GridAxis::Given(a) => a.checked(flag),
             GridAxis::Malformed(text) => Axis::parse(text, flag),
+        }
+    }
+}
+
+/// The text form: `NAME:FROM:TO:N`, or the text given.
+impl std::fmt::Display for GridAxis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            GridAxis::Given(a) => a.fmt(f),
+            GridAxis::Malformed(text) => f.write_str(text),
         }
     }
 }

@@ -200,23 +200,26 @@ pub fn space_spec(
 
 /// The gait space a search runs over: fixed inputs, bounds, inputs freed
 /// beyond theta_max, Nc and Ns, and delta tied to theta_max (the keys and
-/// flags of `maxamp` and `hydro pareto`).
+/// flags of `maxamp`, `hydro pareto` and `envelope`; an envelope's free
+/// inputs are its axes, so it takes no `free` and bounds theta_max only).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, Deserialize, clap::Args)]
 #[serde(default)]
 pub struct SpaceArgs {
     /// Fixed inputs, e.g. `nc=0.2,ns=0.1` (names theta_max, nc, ns, delta,
     /// phase, or theta_max_deg, delta_deg; theta_max and delta in degrees,
-    /// phase in cycles). Unless fixed or freed, delta is 0.
+    /// phase in cycles). Unless fixed or freed, delta is 0 (in an envelope,
+    /// every input that is not an axis).
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Assign::lenient)]
     #[serde(with = "assign_map")]
     pub fix: Vec<Assign>,
     /// Bounds of free inputs, e.g. `theta_max=0:5,nc=0:1.5` (names and
     /// units as --fix). Unless given: theta_max 0:10, nc 0:2.5, ns -1:1,
-    /// delta -10:10 (as fit).
+    /// delta -10:10 (as fit). An envelope bounds theta_max only.
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Bound::lenient)]
     #[serde(with = "bound_map")]
     pub bounds: Vec<Bound>,
-    /// Inputs to free beyond theta_max, nc, ns (e.g. `delta`).
+    /// Inputs to free beyond theta_max, nc, ns (e.g. `delta`); not in an
+    /// envelope, whose axes are its free inputs.
     #[arg(long, value_delimiter = ',')]
     pub free: Vec<String>,
     /// Tie delta to theta_max: delta = RATIO * theta_max (a fixed up:down

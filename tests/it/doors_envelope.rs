@@ -7,6 +7,7 @@
 use crate::common::{raygait, shipped};
 use crate::doors::{flags_and_keys, json, three_doors, unshipped, Flags};
 use clap::Parser;
+use raygait::model::units::Quantity;
 use raygait::request::envelope::query::EnvelopeQueryRequest;
 use raygait::request::envelope::EnvelopeRequest;
 use raygait::request::pareto::ParetoRequest;
@@ -259,8 +260,53 @@ fn an_axis_reads_alike_as_text_and_as_a_table_and_a_bad_one_is_refused_with_its_
     let table: EnvelopeRequest =
         from_toml("x = { param = 'delta', from = -2, to = 2, n = 5 }\n", file).expect("table");
     assert_eq!(text.x, table.x);
-    assert!(matches!(text.x, GridAxis::Given(a) if a.n == 5 && a.from == -2.0));
+    assert!(matches!(text.x, GridAxis::Given(a) if a.n == 5 && a.lo() == Quantity::Deg(-2.0)));
     let bad: EnvelopeRequest = from_toml("x = 'nc:2:0:5'\n", file).expect("kept");
     let e = bad.x.axis("x").expect_err("from > to").to_string();
     assert!(e.contains("FROM must be less than TO"), "{e}");
+}
+
+#[test]
+fn the_envelope_reads_the_gait_space_piece_and_refuses_what_does_not_apply_to_it() {
+    use raygait::request::Request;
+    let flags = Flags::<EnvelopeRequest>::parse_from([
+        "t",
+        "--skeleton",
+        "a.csv",
+        "--regions",
+        "r.toml",
+        "--fix",
+        "delta=0.5,phase=0.25",
+        "--bounds",
+        "theta_max=0:5",
+        "--delta-ratio",
+        "-0.2",
+    ]);
+    let file = Path::new("p.toml");
+    let keys: EnvelopeRequest = from_toml(
+        "skeleton = 'a.csv'\nregions = 'r.toml'\ndelta_ratio = -0.2\n[fix]\ndelta = 0.5\nphase = 0.25\n[bounds]\ntheta_max = [0, 5]\n",
+        file,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(flags.request, keys);
+    let fixed: Vec<(&str, f64)> = keys
+        .space
+        .fix
+        .iter()
+        .map(|a| (a.name.as_str(), a.value))
+        .collect();
+    assert_eq!(fixed, [("delta", 0.5), ("phase", 0.25)]);
+    assert_eq!(keys.space.bounds[0].range, [0.0, 5.0]);
+    assert_eq!(keys.space.delta_ratio, Some(-0.2));
+    // An envelope's free inputs are its axes: `free` is refused, by name.
+    let freed: EnvelopeRequest = from_toml(
+        "skeleton = 'a.csv'\nregions = 'r.toml'\nfree = ['delta']\n",
+        file,
+    )
+    .expect("read");
+    let e = freed
+        .validate()
+        .expect_err("free in an envelope")
+        .to_string();
+    assert!(e.contains("`free`") && e.contains("axes"), "{e}");
 }

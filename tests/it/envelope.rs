@@ -4,7 +4,7 @@
 use crate::common::{
     killed_at_byte, killed_by_the_size_limit, raygait, raygait_in, shipped, temp_dir,
 };
-use raygait::analysis::envelope::{self, Demand, Envelope, EnvelopeSetup, Study};
+use raygait::analysis::envelope::{self, Axis, Demand, Envelope, EnvelopeSetup, Study};
 use raygait::plot::envelope::contour;
 use std::path::{Path, PathBuf};
 
@@ -124,8 +124,8 @@ fn study(x: &str, y: &str, level: f64) -> Study {
         shipped("data/skeletons/cownose.csv"),
         shipped("data/regions/cownose.toml"),
     );
-    s.x = x.into();
-    s.y = y.into();
+    s.x = Axis::parse(x, "x").unwrap();
+    s.y = Axis::parse(y, "y").unwrap();
     s.level = level;
     Study::new(&s, Path::new(".")).expect("study")
 }

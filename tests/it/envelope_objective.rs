@@ -4,9 +4,9 @@
 //! a file written before objectives existed.
 
 use crate::common::{raygait, shipped, temp_dir};
-use raygait::analysis::envelope::{Demand, Envelope, EnvelopeSetup, Study};
+use raygait::analysis::envelope::{Axis, Demand, Envelope, EnvelopeSetup, Study};
 use raygait::analysis::hydro::FlowConditions;
-use raygait::analysis::maxamp::{maximize_goal, Goal, MaxAmpSettings, Objective, Status};
+use raygait::analysis::maxamp::{maximize_goal, Goal, MaxAmpSettings, Objective, Param, Status};
 use raygait::model::gait::Gait;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use std::path::Path;
@@ -23,8 +23,8 @@ fn hydro_study(objective: Objective) -> Study {
         shipped("data/skeletons/cownose.csv"),
         shipped("data/regions/cownose.toml"),
     );
-    s.x = "nc:0:0.6:3".into();
-    s.y = "ns:0:0.5:2".into();
+    s.x = Axis::new(Param::Nc, 0.0, 0.6, 3).unwrap();
+    s.y = Axis::new(Param::Ns, 0.0, 0.5, 2).unwrap();
     s.delta_ratio = Some(0.3448);
     s.objective = objective;
     s.flow = Some(flow());

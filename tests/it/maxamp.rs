@@ -4,7 +4,8 @@
 
 use crate::common::{raygait, shipped, skeleton};
 use raygait::analysis::maxamp::{
-    largest_theta, maximize, GaitSpace, GaitSpaceBuilder, MaxAmpSettings, Model, Param, Status, Target,
+    largest_theta, maximize, GaitSpace, GaitSpaceBuilder, MaxAmpSettings, Model, Param, Status,
+    Target,
 };
 use raygait::model::gait::Gait;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};

@@ -10,9 +10,9 @@ use raygait::analysis::maxamp::{
     maximize_goal, pareto_front, GaitSpace, Goal, MaxAmpSettings, Model, Objective, Param, Target,
 };
 use raygait::model::gait::Gait;
-use raygait::model::units::Deg;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::Limits;
+use raygait::model::units::Deg;
 use raygait::synth::skeleton::{generate, SynthParams};
 use raygait::Skeleton;
 
@@ -36,6 +36,8 @@ fn space() -> GaitSpace {
         .free(Param::Nc, 0.0..=0.6)
         .fix(Param::Ns, 0.3)
         .delta_ratio(0.3)
+        .build()
+        .expect("space")
 }
 
 #[test]

@@ -4,7 +4,8 @@
 //! counts long runs report.
 
 use crate::common::{shipped, skeleton, temp_dir};
-use raygait::analysis::envelope::{EnvelopeSetup, Study};
+use raygait::analysis::envelope::{Axis, EnvelopeSetup, Study};
+use raygait::analysis::maxamp::Param;
 use raygait::analysis::sensitivity::sobol::{sobol_indices, Factor, SobolSettings};
 use raygait::analysis::sensitivity::LocalSettings;
 use raygait::analysis::tensile::analyze;
@@ -155,8 +156,8 @@ fn tensile_curves_have_one_panel_per_region_holding_its_samples() {
 
 fn envelope_study(regions: &Path, fix: &[(&str, f64)]) -> Study {
     let mut s = EnvelopeSetup::new(shipped("data/skeletons/cownose.csv"), regions.to_path_buf());
-    s.x = "nc:0:1:3".into();
-    s.y = "ns:0:1:3".into();
+    s.x = Axis::new(Param::Nc, 0.0, 1.0, 3).unwrap();
+    s.y = Axis::new(Param::Ns, 0.0, 1.0, 3).unwrap();
     s.fix = fix.iter().map(|&(k, v)| (k.to_string(), v)).collect();
     Study::new(&s, Path::new(".")).expect("study")
 }

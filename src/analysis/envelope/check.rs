@@ -29,7 +29,7 @@ impl Cell {
     pub fn check(&self, config: &EnvelopeConfig) -> Result<(), CellFault> {
         let c = config;
         let (i, j) = c.ij(self.k);
-        if self.x != c.x.value(i) || self.y != c.y.value(j) {
+        if self.x != c.x.value(i).user() || self.y != c.y.value(j).user() {
             return Err(CellFault::OffGrid {
                 x: self.x,
                 y: self.y,

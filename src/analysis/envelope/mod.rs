@@ -29,7 +29,7 @@ mod check;
 mod grid;
 mod query;
 
-pub use grid::{Axis, Shard, MAX_AXIS};
+pub use grid::{Axis, Shard, DEFAULT_X, DEFAULT_Y, MAX_AXIS};
 pub use query::{Demand, ForwardAnswer, InverseAnswer, Stretch};
 
 use crate::analysis::hydro::FlowConditions;
@@ -61,10 +61,10 @@ pub struct EnvelopeSetup {
     pub level: f64,
     /// Target point.
     pub target: Target,
-    /// X axis, `NAME:FROM:TO:N`.
-    pub x: String,
+    /// X axis.
+    pub x: Axis,
     /// Y axis.
-    pub y: String,
+    pub y: Axis,
     /// Fixed values of the inputs that are not axes (edge units), and `phase`.
     pub fix: BTreeMap<String, f64>,
     /// Bounds; only `theta_max` (deg) applies.
@@ -90,11 +90,6 @@ pub struct EnvelopeSetup {
     pub flow: Option<FlowConditions>,
 }
 
-/// The default X axis.
-pub const DEFAULT_X: &str = "nc:0:2:41";
-/// The default Y axis.
-pub const DEFAULT_Y: &str = "ns:0:1:21";
-
 impl EnvelopeSetup {
     /// A setup with the defaults for the two files.
     pub fn new(skeleton: PathBuf, regions: PathBuf) -> Self {
@@ -105,8 +100,8 @@ impl EnvelopeSetup {
             regions,
             level: 0.0,
             target: Target::Tip,
-            x: DEFAULT_X.into(),
-            y: DEFAULT_Y.into(),
+            x: DEFAULT_X,
+            y: DEFAULT_Y,
             fix: BTreeMap::new(),
             bounds: BTreeMap::new(),
             delta_ratio: None,
@@ -302,8 +297,8 @@ fn marks_for(species: Option<&str>, text: &str) -> Result<Vec<String>> {
 /// The two swept axes of `setup`, checked: a grid of a size the limits
 /// allow, over two different inputs.
 fn grid_axes(setup: &EnvelopeSetup) -> Result<(Axis, Axis)> {
-    let x = Axis::parse(&setup.x, "x")?;
-    let y = Axis::parse(&setup.y, "y")?;
+    let x = setup.x.checked("x")?;
+    let y = setup.y.checked("y")?;
     crate::model::limits::check_count(
         "grid cells (x N times y N)",
         x.n * y.n,
@@ -482,7 +477,7 @@ impl Study {
         let (i, j) = c.ij(k);
         let mut space = self.space;
         for (axis, v) in [(&c.x, c.x.value(i)), (&c.y, c.y.value(j))] {
-            space.value[axis.param.index()] = axis.param.to_internal(v);
+            space.value[axis.param.index()] = v.internal();
         }
         space
     }
@@ -494,8 +489,8 @@ impl Study {
         let (i, j) = c.ij(k);
         let (xv, yv) = (c.x.value(i), c.y.value(j));
         let mut x = self.space.base();
-        x[c.x.param.index()] = c.x.param.to_internal(xv);
-        x[c.y.param.index()] = c.y.param.to_internal(yv);
+        x[c.x.param.index()] = xv.internal();
+        x[c.y.param.index()] = yv.internal();
         let t = Param::ThetaMax.index();
         let (lo, hi) = (self.space.lo[t], self.space.hi[t]);
         let ts = largest_theta(model, ws, &self.space, &x, lo, hi, &self.settings)?;
@@ -518,8 +513,8 @@ impl Study {
         }
         Ok(Cell {
             k,
-            x: xv,
-            y: yv,
+            x: xv.user(),
+            y: yv.user(),
             theta_max_deg: deg(ts.theta_max),
             amplitude_mm: mm(ts.amplitude),
             max_amplitude_mm: mm(ts.best_amplitude),
@@ -539,14 +534,14 @@ impl Study {
     /// order of `todo`.
     ///
     /// ```
-    /// use raygait::analysis::envelope::{EnvelopeSetup, Study};
+    /// use raygait::analysis::envelope::{Axis, EnvelopeSetup, Study};
     /// use raygait::prelude::*;
     /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     /// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;
     /// let (skel_file, regions_file) = (root.join("data/skeletons/cownose.csv"), root.join("data/regions/cownose.toml"));
     /// let mut setup = EnvelopeSetup::new(skel_file.clone(), regions_file.clone());
-    /// setup.x = "nc:0:1:3".into();
-    /// setup.y = "ns:0:1:2".into();
+    /// setup.x = Axis::new(Param::Nc, 0.0, 1.0, 3)?;
+    /// setup.y = Axis::new(Param::Ns, 0.0, 1.0, 2)?;
     /// setup.fix.insert("delta".into(), 0.5);
     /// let regions = RegionSet::read(&regions_file)?;
     /// let sums = [raygait::io::fnv1a64(&raygait::io::read(&skel_file)?), raygait::io::fnv1a64(&raygait::io::read(&regions_file)?)];

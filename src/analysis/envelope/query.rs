@@ -133,7 +133,7 @@ impl Envelope {
     /// Fractional grid index of value `v` on `axis`, refusing values off
     /// the grid.
     fn frac(axis: &Axis, v: f64) -> Result<f64> {
-        let (a, b) = (axis.from, axis.to);
+        let (a, b) = (axis.lo().user(), axis.hi().user());
         if !v.is_finite() || v < a || v > b {
             return Err(Error::setting(
                 axis.param.name(),
@@ -153,14 +153,14 @@ impl Envelope {
     /// Refuses a shard ([`Envelope::check_whole`]).
     ///
     /// ```
-    /// use raygait::analysis::envelope::{EnvelopeSetup, Study};
+    /// use raygait::analysis::envelope::{Axis, EnvelopeSetup, Study};
     /// use raygait::prelude::*;
     /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     /// let (skel, _) = read_skeleton(&root.join("data/skeletons/cownose.csv"), SkeletonOptions::default())?;
     /// let (skel_file, regions_file) = (root.join("data/skeletons/cownose.csv"), root.join("data/regions/cownose.toml"));
     /// let mut setup = EnvelopeSetup::new(skel_file.clone(), regions_file.clone());
-    /// setup.x = "nc:0:1:3".into();
-    /// setup.y = "ns:0:1:2".into();
+    /// setup.x = Axis::new(Param::Nc, 0.0, 1.0, 3)?;
+    /// setup.y = Axis::new(Param::Ns, 0.0, 1.0, 2)?;
     /// setup.fix.insert("delta".into(), 0.5);
     /// let regions = RegionSet::read(&regions_file)?;
     /// let sums = [raygait::io::fnv1a64(&raygait::io::read(&skel_file)?), raygait::io::fnv1a64(&raygait::io::read(&regions_file)?)];
@@ -279,15 +279,15 @@ impl Envelope {
     /// shard ([`Envelope::check_whole`]).
     ///
     /// ```
-    /// use raygait::analysis::envelope::{Demand, EnvelopeSetup, Envelope, Study};
+    /// use raygait::analysis::envelope::{Axis, Demand, EnvelopeSetup, Envelope, Study};
     /// use raygait::prelude::*;
     /// let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     /// let mut setup = EnvelopeSetup::new(
     ///     root.join("data/skeletons/cownose.csv"),
     ///     root.join("data/regions/cownose.toml"),
     /// );
-    /// setup.x = "nc:0:1:3".into();
-    /// setup.y = "ns:0:1:3".into();
+    /// setup.x = Axis::new(Param::Nc, 0.0, 1.0, 3)?;
+    /// setup.y = Axis::new(Param::Ns, 0.0, 1.0, 3)?;
     /// setup.fix.insert("delta".into(), 0.5);
     /// let study = Study::new(&setup, root)?;
     /// let todo: Vec<usize> = (0..study.config.cells()).collect();
@@ -324,7 +324,7 @@ impl Envelope {
         let mut stretches = Vec::new();
         let mut cells = Vec::new();
         for i in 0..c.x.n {
-            let xv = c.x.value(i);
+            let xv = c.x.value(i).user();
             let col: Vec<Option<f64>> = grid.iter().map(|row| row[i]).collect();
             let ok = |j: usize| col[j].is_some_and(|v| v >= req);
             let cross = |j0: usize, j1: usize| -> f64 {
@@ -333,9 +333,9 @@ impl Envelope {
                 match (col[j0], col[j1]) {
                     (Some(a), Some(b)) if a != b => {
                         let t = ((req - a) / (b - a)).clamp(0.0, 1.0);
-                        c.y.value(j0) + t * (c.y.value(j1) - c.y.value(j0))
+                        c.y.value(j0).user() + t * (c.y.value(j1).user() - c.y.value(j0).user())
                     }
-                    _ => c.y.value(if ok(j0) { j0 } else { j1 }),
+                    _ => c.y.value(if ok(j0) { j0 } else { j1 }).user(),
                 }
             };
             let mut j = 0;
@@ -351,12 +351,12 @@ impl Envelope {
                 let y_from = if start > 0 {
                     cross(start - 1, start)
                 } else {
-                    c.y.value(0)
+                    c.y.value(0).user()
                 };
                 let y_to = if j + 1 < c.y.n {
                     cross(j, j + 1)
                 } else {
-                    c.y.value(j)
+                    c.y.value(j).user()
                 };
                 stretches.push(Stretch {
                     x: xv,
@@ -364,7 +364,7 @@ impl Envelope {
                     y_to,
                 });
                 for (jj, v) in col.iter().enumerate().take(j + 1).skip(start) {
-                    cells.push((xv, c.y.value(jj), v.unwrap_or(f64::NAN)));
+                    cells.push((xv, c.y.value(jj).user(), v.unwrap_or(f64::NAN)));
                 }
                 j += 1;
             }

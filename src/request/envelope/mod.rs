@@ -6,7 +6,7 @@
 pub mod query;
 pub mod sweep;
 
-use super::lists::{assign_map, bound_map, Assign, Bound};
+use super::lists::{Assign, SpaceArgs};
 use super::{
     space_spec, Answer, Fin, FlowSpec, GaitRef, GridAxis, LimitsSpec, Outcome, Place, Report,
     Request, Unknown,
@@ -36,10 +36,10 @@ pub struct EnvelopeRequest {
     #[serde(flatten)]
     pub limits: LimitsSpec,
     /// X axis `NAME:FROM:TO:N` (nc, ns or delta; delta in degrees).
-    #[arg(long, default_value = DEFAULT_X, allow_hyphen_values = true, value_parser = GridAxis::lenient)]
+    #[arg(long, default_value_t = GridAxis::Given(DEFAULT_X), allow_hyphen_values = true, value_parser = GridAxis::lenient)]
     pub x: GridAxis,
     /// Y axis `NAME:FROM:TO:N`.
-    #[arg(long, default_value = DEFAULT_Y, allow_hyphen_values = true, value_parser = GridAxis::lenient)]
+    #[arg(long, default_value_t = GridAxis::Given(DEFAULT_Y), allow_hyphen_values = true, value_parser = GridAxis::lenient)]
     pub y: GridAxis,
     /// `tip` or `station:C`.
     #[arg(long, default_value = "tip")]
@@ -59,19 +59,13 @@ pub struct EnvelopeRequest {
     /// ratio. Its theta_max is the default contour.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["fix", "delta_ratio"])]
     pub gait: Option<GaitRef>,
-    /// Values of the inputs that are not axes, e.g. `delta=0.5` or `ns=0.2`
-    /// (names as maxamp --fix; degrees for delta; `phase` in cycles).
-    /// Unless given, 0.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Assign::lenient)]
-    #[serde(with = "assign_map")]
-    pub fix: Vec<Assign>,
-    /// Tie delta to theta_max in every cell: delta = RATIO * theta_max.
-    #[arg(long, allow_hyphen_values = true)]
-    pub delta_ratio: Option<f64>,
-    /// Bounds of theta_max (deg), e.g. `theta_max=0:5`. Unless given, 0:10.
-    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, value_parser = Bound::lenient)]
-    #[serde(with = "bound_map")]
-    pub bounds: Vec<Bound>,
+    /// The inputs that are not axes, and theta_max's bounds: the gait
+    /// space of maxamp, of which an envelope takes the fixed inputs, the
+    /// bounds of theta_max and the delta ratio (its axes are its free
+    /// inputs).
+    #[command(flatten)]
+    #[serde(flatten)]
+    pub space: SpaceArgs,
     /// Whose Table 1 gait to mark: cownose, atlantic or both. Default: from
     /// the region file's `species`.
     #[arg(long)]
@@ -120,15 +114,13 @@ impl Default for EnvelopeRequest {
         EnvelopeRequest {
             fin: Fin::default(),
             limits: LimitsSpec::default(),
-            x: GridAxis::text(DEFAULT_X),
-            y: GridAxis::text(DEFAULT_Y),
+            x: GridAxis::Given(DEFAULT_X),
+            y: GridAxis::Given(DEFAULT_Y),
             target: "tip".into(),
             objective: Objective::default().name().into(),
             flow: FlowSpec::default(),
             gait: None,
-            fix: Vec::new(),
-            delta_ratio: None,
-            bounds: Vec::new(),
+            space: SpaceArgs::default(),
             species: None,
             contour_theta_max: None,
             steps: settings.steps,
@@ -259,7 +251,7 @@ impl EnvelopeRequest {
     /// delta/theta_max unless delta is an axis.
     fn fixed(&self, given: Option<&GaitDeg>) -> Result<(Vec<Assign>, Option<f64>)> {
         let Some(g) = given else {
-            return Ok((self.fix.clone(), self.delta_ratio));
+            return Ok((self.space.fix.clone(), self.space.delta_ratio));
         };
         let axes = [self.x.axis("x")?.param, self.y.axis("y")?.param];
         let mut fix = vec![Assign::new("phase", g.phase)];
@@ -279,7 +271,7 @@ impl EnvelopeRequest {
     /// The analysis' setup of the request, a gait given in it applied.
     fn setup(&self, given: Option<&GaitDeg>) -> Result<EnvelopeSetup> {
         let (fix, delta_ratio) = self.fixed(given)?;
-        let spec = space_spec(&fix, &self.bounds, &[], delta_ratio)?;
+        let spec = space_spec(&fix, &self.space.bounds, &[], delta_ratio)?;
         let regions = self.limits.regions.clone().unwrap_or_default();
         let mut setup = EnvelopeSetup::new(self.fin.file().to_path_buf(), regions);
         setup.max_rest_z = self.fin.max_rest_z;
@@ -287,8 +279,8 @@ impl EnvelopeRequest {
         setup.target = Target::parse(&self.target)?;
         setup.objective = Objective::parse(&self.objective)?;
         setup.flow = self.flow_conditions();
-        setup.x = self.x.axis("x")?.spec();
-        setup.y = self.y.axis("y")?.spec();
+        setup.x = self.x.axis("x")?;
+        setup.y = self.y.axis("y")?;
         setup.fix = spec.fix;
         setup.bounds = spec.bounds;
         setup.delta_ratio = delta_ratio;
@@ -341,13 +333,14 @@ impl Request for EnvelopeRequest {
         }
         Target::parse(&self.target)?;
         Objective::parse(&self.objective)?;
-        for a in &self.fix {
-            a.check()?;
+        self.space.check_entries()?;
+        if !self.space.free.is_empty() {
+            return Err(Error::setting(
+                "free",
+                "an envelope's free inputs are its axes: sweep them as x and y",
+            ));
         }
-        for b in &self.bounds {
-            b.check()?;
-        }
-        if self.gait.is_some() && (!self.fix.is_empty() || self.delta_ratio.is_some()) {
+        if self.gait.is_some() && self.space.shapes_the_gait() {
             return Err(Error::setting(
                 "gait",
                 "a gait fixes the inputs that are not axes: give it without fix or delta_ratio",
