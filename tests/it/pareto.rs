@@ -12,6 +12,7 @@ use raygait::analysis::maxamp::{
 use raygait::model::gait::Gait;
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::Limits;
+use raygait::model::units::Deg;
 use raygait::synth::skeleton::{generate, SynthParams};
 use raygait::Skeleton;
 
@@ -30,11 +31,13 @@ fn flow() -> FlowConditions {
 
 /// theta_max and Nc free, Ns fixed, delta tied: a space a scan can cover.
 fn space() -> GaitSpace {
-    GaitSpace::new()
-        .free(Param::ThetaMax, 0.0..=6.0)
+    GaitSpace::builder()
+        .free(Param::ThetaMax, Deg(0.0)..=Deg(6.0))
         .free(Param::Nc, 0.0..=0.6)
         .fix(Param::Ns, 0.3)
         .delta_ratio(0.3)
+        .build()
+        .expect("space")
 }
 
 #[test]
