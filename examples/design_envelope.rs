@@ -11,10 +11,9 @@
 //! regions at level k = 0 (the mean failure strain). A larger k (limits at
 //! mean - k*SD) is the designer's safety margin; see docs/guide-robot-fin.md.
 
-use raygait::analysis::envelope::{Axis, Demand, Envelope, EnvelopeSetup, Study};
-use raygait::io::envelope::{FORMAT, VERSION};
-use raygait::io::{fnv1a64, read};
 use raygait::prelude::*;
+use raygait::request::envelope::EnvelopeRequest;
+use raygait::request::{answer, Assign, GridAxis, LimitsSpec, Place};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -40,28 +39,24 @@ fn run() -> std::result::Result<(), Box<dyn std::error::Error>> {
         [s, r, k] => (PathBuf::from(s), PathBuf::from(r), k.parse()?),
         _ => return Err("give no arguments, or SKELETON REGIONS LEVEL_K".into()),
     };
-    let (skel, warnings) = read_skeleton(&skel_path, SkeletonOptions::default())?;
-    let regions = RegionSet::read(&regions_path)?;
-    let checksums = [fnv1a64(&read(&skel_path)?), fnv1a64(&read(&regions_path)?)];
 
-    // Nc from 0 to 2 in 9 steps, Ns from 0 to 1 in 5, delta fixed at 0.5 deg.
-    let mut setup = EnvelopeSetup::new(skel_path.clone(), regions_path.clone());
-    setup.x = Axis::new(Param::Nc, 0.0, 2.0, 9)?;
-    setup.y = Axis::new(Param::Ns, 0.0, 1.0, 5)?;
-    setup.fix.insert("delta".into(), 0.5);
-    setup.level = level;
-    let study = Study::from_loaded(&setup, skel, warnings, regions, checksums)?;
-    let todo: Vec<usize> = (0..study.config.cells()).collect();
-    let cells = study.compute(&todo, 0, &|_| Ok(()))?;
-    let config = study.config.clone();
-    let envelope = Envelope {
-        format: FORMAT.into(),
-        version: VERSION,
-        fingerprint: config.fingerprint(),
-        config,
-        shard: None,
-        cells,
+    // Nc from 0 to 2 in 9 steps, Ns from 0 to 1 in 5, delta fixed at 0.5 deg:
+    // the request `raygait envelope` builds from its flags. Without an
+    // output folder it is computed in memory and writes nothing.
+    let mut request = EnvelopeRequest::default();
+    request.fin.skeleton = Some(skel_path);
+    request.limits = LimitsSpec {
+        regions: Some(regions_path),
+        level,
     };
+    request.x = GridAxis::Given(Axis::new(Param::Nc, 0.0, 2.0, 9)?);
+    request.y = GridAxis::Given(Axis::new(Param::Ns, 0.0, 1.0, 5)?);
+    request.space.fix = vec![Assign::new("delta", 0.5)];
+    let outcome = answer(&request, &Place::cwd(), &|_, _| {})?;
+    for note in &outcome.notes {
+        eprintln!("{note}");
+    }
+    let envelope = outcome.answer.envelope;
 
     // The map: largest feasible theta_max (deg), Ns down, Nc across.
     let c = &envelope.config;

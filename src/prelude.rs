@@ -17,7 +17,7 @@ pub use crate::model::units::{Deg, Rad};
 
 // What the requests of [`crate::request`] return and hold, from the layers
 // beneath them.
-pub use crate::analysis::envelope::Envelope;
+pub use crate::analysis::envelope::{Axis, Demand, Envelope, ForwardAnswer, InverseAnswer};
 pub use crate::analysis::feasibility::{feasible_probability, Feasibility, GaitUncertainty};
 pub use crate::analysis::fit::{CiMethod, Loss};
 pub use crate::analysis::hydro::{estimate as hydro_estimate, FlowConditions, HydroEstimate};
