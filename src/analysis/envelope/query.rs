@@ -168,15 +168,7 @@ impl Envelope {
     /// let todo: Vec<usize> = (0..study.config.cells()).collect();
     /// let cells = study.compute(&todo, 1, &|_| Ok(()))?;
     /// use raygait::analysis::envelope::{Demand, Envelope};
-    /// let config = study.config.clone();
-    /// let env = Envelope {
-    ///     format: raygait::io::envelope::FORMAT.into(),
-    ///     version: raygait::io::envelope::VERSION,
-    ///     fingerprint: config.fingerprint(),
-    ///     config,
-    ///     shard: None,
-    ///     cells,
-    /// };
+    /// let env = Envelope::new(study.config.clone(), None, cells);
     /// // At a grid node the answer is that cell's; a gait just under it is
     /// // inside, one just over it is not.
     /// let at = env.cells[1].theta_max_deg.unwrap();
@@ -292,15 +284,7 @@ impl Envelope {
     /// let study = Study::new(&setup, root)?;
     /// let todo: Vec<usize> = (0..study.config.cells()).collect();
     /// let cells = study.compute(&todo, 1, &|_| Ok(()))?;
-    /// let config = study.config.clone();
-    /// let env = Envelope {
-    ///     format: raygait::io::envelope::FORMAT.into(),
-    ///     version: raygait::io::envelope::VERSION,
-    ///     fingerprint: config.fingerprint(),
-    ///     config,
-    ///     shard: None,
-    ///     cells,
-    /// };
+    /// let env = Envelope::new(study.config.clone(), None, cells);
     /// // Demanding the median of the cells' largest amplitudes: exactly
     /// // the cells at or above it answer, and no cell under it.
     /// let mut amps: Vec<f64> = env.cells.iter().filter_map(|c| c.max_amplitude_mm).collect();
