@@ -58,6 +58,36 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     }
 }
 
+/// Writes several files, each as [`write_atomic`] does, after checking
+/// that none of their paths is a folder or lies under a file: a set that
+/// cannot be written whole is refused before any of it is written. (Files
+/// in one folder are better staged with an [`OutputSet`], which also
+/// survives a failure between two writes.)
+pub fn write_set(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    for (path, _) in files {
+        if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+            return Err(Error::output(
+                path,
+                "is a folder, not a file: name a file inside it",
+            ));
+        }
+        if let Some(file) = path
+            .ancestors()
+            .skip(1)
+            .find(|a| !a.as_os_str().is_empty() && std::fs::metadata(a).is_ok_and(|m| !m.is_dir()))
+        {
+            return Err(Error::output(
+                file,
+                "is a file, not a folder: remove it or choose another output folder",
+            ));
+        }
+    }
+    for (path, bytes) in files {
+        write_atomic(path, bytes)?;
+    }
+    Ok(())
+}
+
 /// The path a new file written to `path` lands on: `path` itself, or the
 /// end of its chain of (dangling) symlinks.
 fn follow_symlinks(path: &Path) -> Result<PathBuf> {

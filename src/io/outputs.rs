@@ -12,6 +12,15 @@
 //!
 //! The lock is an OS file lock, so a run that dies (even by SIGKILL) frees
 //! it; the PID left in the file is then reported as a stale lock taken over.
+//!
+//! An output folder holds only regular files and folders. A member that is
+//! anything else (a symlink, FIFO, socket or device) cannot be swapped with
+//! the rest of the set without replacing it by a regular file (issue 29,
+//! item 1), so the run is refused, naming the member: by [`OutputSet::open`]
+//! before anything is staged, and again by [`OutputSet::commit`] (for one
+//! made while the run worked) before the folder is touched. The same holds
+//! for a folder where the new set has a file, or a file where it has a
+//! folder.
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -33,9 +42,11 @@ impl OutputSet {
     /// symlink to a folder is followed: the folder it names is rewritten.
     ///
     /// Refused when `dir` is a file, when it is (or holds) the current
-    /// folder, or while another run holds its lock (the error names the
-    /// folder and that run's PID). A lock left by a run that died is taken
-    /// over, with a warning in [`OutputSet::warnings`].
+    /// folder, when it holds a member that is not a regular file or folder
+    /// (the error names the member; see the module docs), or while another
+    /// run holds its lock (the error names the folder and that run's PID).
+    /// A lock left by a run that died is taken over, with a warning in
+    /// [`OutputSet::warnings`].
     pub fn open(dir: &Path) -> Result<OutputSet> {
         let target = match std::fs::canonicalize(dir) {
             Ok(real) => real,
@@ -69,6 +80,9 @@ impl OutputSet {
             _lock: lock,
         };
         set.recover(parent, &name)?;
+        if set.target.is_dir() {
+            check_members(&set.target, &set.given)?;
+        }
         std::fs::create_dir(&set.staging).map_err(|e| Error::io(&set.staging, e))?;
         Ok(set)
     }
@@ -106,10 +120,13 @@ impl OutputSet {
     /// Makes the staged files the folder's contents, keeping the old
     /// folder's other entries, and returns the final path of every staged
     /// file (sorted), under the folder as given to [`OutputSet::open`].
+    /// Refused, with the folder untouched, when the old folder holds a
+    /// member that is not a regular file or folder, or one whose kind
+    /// (file or folder) differs from the new set's (the error names it).
     pub fn commit(self) -> Result<Vec<PathBuf>> {
         let staged = list_files(&self.staging, Path::new(""))?;
         if self.target.is_dir() {
-            carry_over(&self.target, &self.staging)?;
+            carry_over(&self.target, &self.staging, &self.given)?;
             let old = self.old_path();
             std::fs::rename(&self.target, &old).map_err(|e| Error::io(&self.target, e))?;
             if let Err(e) = std::fs::rename(&self.staging, &self.target) {
@@ -303,38 +320,93 @@ fn list_files(dir: &Path, rel: &Path) -> Result<Vec<PathBuf>> {
     Ok(out)
 }
 
-/// Links (or copies) into `to` every entry of `from` that `to` lacks.
-fn carry_over(from: &Path, to: &Path) -> Result<()> {
-    for e in std::fs::read_dir(from).map_err(|e| Error::io(from, e))? {
-        let e = e.map_err(|e| Error::io(from, e))?;
-        let (src, dst) = (e.path(), to.join(e.file_name()));
-        let kind = e.file_type().map_err(|e| Error::io(&src, e))?;
+/// Refuses folder `dir` (named `given` in the error) if it holds, at any
+/// depth, a member that is not a regular file or a folder.
+fn check_members(dir: &Path, given: &Path) -> Result<()> {
+    for e in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
+        let e = e.map_err(|e| Error::io(dir, e))?;
+        let kind = e.file_type().map_err(|err| Error::io(&e.path(), err))?;
+        let named = given.join(e.file_name());
         if kind.is_dir() {
-            if dst.is_file() {
-                continue;
-            }
-            std::fs::create_dir_all(&dst).map_err(|e| Error::io(&dst, e))?;
-            carry_over(&src, &dst)?;
-        } else if std::fs::symlink_metadata(&dst).is_err() {
-            if kind.is_symlink() {
-                let link = std::fs::read_link(&src).map_err(|e| Error::io(&src, e))?;
-                symlink(&link, &dst)?;
-            } else if std::fs::hard_link(&src, &dst).is_err() {
-                std::fs::copy(&src, &dst).map_err(|e| Error::io(&src, e))?;
-            }
+            check_members(&e.path(), &named)?;
+        } else if !kind.is_file() {
+            return Err(special_member(&named, kind));
         }
     }
     Ok(())
 }
 
+/// The refusal of output-folder member `named`, of file type `kind`.
+fn special_member(named: &Path, kind: std::fs::FileType) -> Error {
+    Error::output(
+        named,
+        format!(
+            "is a {} inside an output folder, which holds only files and folders: raygait would replace it by a regular file, so nothing was written; move it out, or choose another output folder",
+            kind_name(kind)
+        ),
+    )
+}
+
 #[cfg(unix)]
-fn symlink(link: &Path, dst: &Path) -> Result<()> {
-    std::os::unix::fs::symlink(link, dst).map_err(|e| Error::io(dst, e))
+fn kind_name(kind: std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if kind.is_symlink() {
+        "symlink"
+    } else if kind.is_fifo() {
+        "FIFO"
+    } else if kind.is_socket() {
+        "socket"
+    } else if kind.is_char_device() {
+        "character device"
+    } else if kind.is_block_device() {
+        "block device"
+    } else {
+        "special file"
+    }
 }
 
 #[cfg(not(unix))]
-fn symlink(link: &Path, dst: &Path) -> Result<()> {
-    std::fs::copy(link, dst)
-        .map(drop)
-        .map_err(|e| Error::io(dst, e))
+fn kind_name(kind: std::fs::FileType) -> &'static str {
+    if kind.is_symlink() {
+        "symlink"
+    } else {
+        "special file"
+    }
+}
+
+/// Links (or copies) into `to` every entry of `from` that `to` lacks;
+/// `given` names `from` in the errors. Refuses (before changing `from`) a
+/// member of `from` that is not a regular file or folder, and a member
+/// that is a file in one and a folder in the other.
+fn carry_over(from: &Path, to: &Path, given: &Path) -> Result<()> {
+    for e in std::fs::read_dir(from).map_err(|e| Error::io(from, e))? {
+        let e = e.map_err(|e| Error::io(from, e))?;
+        let (src, dst) = (e.path(), to.join(e.file_name()));
+        let named = given.join(e.file_name());
+        let kind = e.file_type().map_err(|e| Error::io(&src, e))?;
+        let staged = std::fs::symlink_metadata(&dst).ok().map(|m| m.is_dir());
+        if kind.is_dir() {
+            match staged {
+                Some(false) => {
+                    return Err(Error::output(
+                        &named,
+                        "is a folder where the new outputs have a file: nothing was written; move it out, or choose another output folder",
+                    ))
+                }
+                Some(true) => {}
+                None => std::fs::create_dir(&dst).map_err(|e| Error::io(&dst, e))?,
+            }
+            carry_over(&src, &dst, &named)?;
+        } else if !kind.is_file() {
+            return Err(special_member(&named, kind));
+        } else if staged == Some(true) {
+            return Err(Error::output(
+                &named,
+                "is a file where the new outputs have a folder: nothing was written; move it out, or choose another output folder",
+            ));
+        } else if staged.is_none() && std::fs::hard_link(&src, &dst).is_err() {
+            std::fs::copy(&src, &dst).map_err(|e| Error::io(&src, e))?;
+        }
+    }
+    Ok(())
 }

@@ -84,9 +84,19 @@ pub fn de<E: std::fmt::Debug>(e: E) -> String {
 }
 
 /// Renders `fig` at `size` pixels to `<base>.svg` and `<base>.png`; returns
-/// both paths. Both are drawn in memory first, then each is written whole
-/// or not at all by `io::write_atomic`.
+/// both paths. Both are drawn in memory first ([`render`]), then each is
+/// written whole or not at all by `io::write_atomic`.
 pub fn save(fig: &impl Figure, base: &Path, size: (u32, u32)) -> Result<[PathBuf; 2]> {
+    let files = render(fig, base, size)?;
+    for (path, bytes) in &files {
+        crate::io::write_atomic(path, bytes)?;
+    }
+    Ok(files.map(|(path, _)| path))
+}
+
+/// Draws `fig` at `size` pixels in memory as `<base>.svg` and `<base>.png`:
+/// each path with its bytes, nothing written.
+pub fn render(fig: &impl Figure, base: &Path, size: (u32, u32)) -> Result<[(PathBuf, Vec<u8>); 2]> {
     let svg_path = base.with_extension("svg");
     let png_path = base.with_extension("png");
     register_font(&svg_path)?;
@@ -97,9 +107,7 @@ pub fn save(fig: &impl Figure, base: &Path, size: (u32, u32)) -> Result<[PathBuf
         root.present().map_err(|e| Error::plot(&svg_path, de(e)))?;
     }
     let png = render_png(fig, size).map_err(|e| Error::plot(&png_path, e))?;
-    crate::io::write_atomic(&svg_path, svg.as_bytes())?;
-    crate::io::write_atomic(&png_path, &png)?;
-    Ok([svg_path, png_path])
+    Ok([(svg_path, svg.into_bytes()), (png_path, png)])
 }
 
 /// Draws `fig` into an RGB buffer of `size` pixels and encodes it as PNG.

@@ -18,4 +18,4 @@ pub mod strainmap;
 pub mod studies;
 pub mod tensile;
 
-pub use kit::{save, Figure};
+pub use kit::{render, save, Figure};

@@ -129,21 +129,24 @@ impl Request for LimitsRequest {
             },
             json: folder.as_ref().map(|d| d.join("limits.json")),
         };
-        let outcome = run_limits(&tests, &sites, &out)?;
+        let (analysis, files) = limits_files(&tests, &sites, &out)?;
         let notes = match &folder {
-            Some(d) => vec![format!(
-                "wrote {} ({} files)",
-                d.display(),
-                outcome.written.len()
-            )],
-            None => outcome
-                .written
-                .iter()
-                .map(|p| format!("wrote {}", p.display()))
-                .collect(),
+            Some(d) => {
+                let n = files.len();
+                let mut notes = write_with_folder(d, files)?;
+                notes.push(format!("wrote {} ({n} files)", d.display()));
+                notes
+            }
+            None => {
+                crate::io::write_set(&files)?;
+                files
+                    .iter()
+                    .map(|(p, _)| format!("wrote {}", p.display()))
+                    .collect()
+            }
         };
         Ok(Outcome {
-            answer: outcome.analysis.report,
+            answer: analysis.report,
             notes,
         })
     }
@@ -210,14 +213,45 @@ pub struct LimitsOutput {
     pub json: Option<PathBuf>,
 }
 
+/// Writes `files`: those under folder `dir` as one [`OutputSet`] (the old
+/// set or the new one), the others (a `plot_dir` or `samples_csv` named
+/// elsewhere) as a [`crate::io::write_set`] just before the folder's commit.
+/// Returns the set's warning lines.
+fn write_with_folder(dir: &Path, files: Vec<(PathBuf, Vec<u8>)>) -> Result<Vec<String>> {
+    let out = crate::io::OutputSet::open(dir)?;
+    let (inside, outside): (Vec<_>, Vec<_>) =
+        files.into_iter().partition(|(p, _)| p.starts_with(dir));
+    for (p, bytes) in &inside {
+        out.write(p.strip_prefix(dir).unwrap_or(p), bytes)?;
+    }
+    crate::io::write_set(&outside)?;
+    let warnings = out.warning_lines();
+    out.commit()?;
+    Ok(warnings)
+}
+
 /// Reads the records and sites files, analyses them, and writes one region
 /// file per species, the figures and the optional tables. Nothing is written
-/// unless every input was accepted.
+/// unless every input was accepted and every file (figures included) was
+/// made, and then all are written by [`crate::io::write_set`].
 pub fn run_limits(
     tests: &[PathBuf],
     sites_files: &[PathBuf],
     out: &LimitsOutput,
 ) -> Result<LimitsOutcome> {
+    let (analysis, files) = limits_files(tests, sites_files, out)?;
+    crate::io::write_set(&files)?;
+    let written = files.into_iter().map(|(p, _)| p).collect();
+    Ok(LimitsOutcome { analysis, written })
+}
+
+/// The analysis and every file of [`run_limits`] (path and bytes, region
+/// files first), made in memory.
+fn limits_files(
+    tests: &[PathBuf],
+    sites_files: &[PathBuf],
+    out: &LimitsOutput,
+) -> Result<(Analysis, Vec<(PathBuf, Vec<u8>)>)> {
     let sites = sites_files
         .iter()
         .map(|p| read_sites(p))
@@ -226,44 +260,40 @@ pub fn run_limits(
     let analysis = analyze(&samples, &sites)?;
     let report = &analysis.report;
     let several = report.species.len() > 1;
-    let mut texts = Vec::new();
+    let mut files = Vec::new();
     for s in &report.species {
         let Some(sf) = sites.iter().find(|f| f.species == s.species) else {
             continue;
         };
         let set = s.region_set(sf)?;
         let text = set.to_toml(&s.region_comments(tests))?;
-        texts.push((region_path(&out.regions, &s.species, several), text));
-    }
-    let mut written = Vec::new();
-    for (p, text) in &texts {
-        crate::io::write_atomic(p, text.as_bytes())?;
-        written.push(p.clone());
+        files.push((
+            region_path(&out.regions, &s.species, several),
+            text.into_bytes(),
+        ));
     }
     if let Some(p) = &out.samples_csv {
-        crate::io::write_atomic(p, report.samples_csv().as_bytes())?;
-        written.push(p.clone());
+        files.push((p.clone(), report.samples_csv().into_bytes()));
     }
     if let Some(p) = &out.json {
-        crate::io::write_atomic(p, super::to_json(report)?.as_bytes())?;
-        written.push(p.clone());
+        files.push((p.clone(), super::to_json(report)?.into_bytes()));
     }
     if let Some(dir) = &out.plots {
         for s in &report.species {
             let key = slug(&s.species);
             let curves = crate::plot::tensile::Curves::new(s, &samples, &analysis.failures);
-            written.extend(crate::plot::save(
+            files.extend(crate::plot::render(
                 &curves,
                 &dir.join(format!("curves_{key}")),
                 curves.size(),
             )?);
             let bars = crate::plot::tensile::Bars::new(s);
-            written.extend(crate::plot::save(
+            files.extend(crate::plot::render(
                 &bars,
                 &dir.join(format!("bars_{key}")),
                 (900, 600),
             )?);
         }
     }
-    Ok(LimitsOutcome { analysis, written })
+    Ok((analysis, files))
 }

@@ -6,6 +6,7 @@
 mod cells;
 mod cli_props;
 mod fit_period;
+mod folders;
 mod inputs;
 mod limits;
 mod messages;
