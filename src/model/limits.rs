@@ -42,6 +42,70 @@ pub const MAX_COORDINATE_MM: f64 = 1e6;
 /// available memory (whichever is smaller).
 pub const MAX_JOB_BYTES: u64 = 16 << 30;
 
+// Issue 29 (items 3, 4, 8, 10): bootstrap replicates, polygon vertices,
+// flow values, tensile gauge lengths and the track generator's values.
+
+/// Bootstrap replicates of a fit (`fit --boot`, coverage `boot =`): the
+/// documented 1,048,576 ([`MAX_SAMPLES`]). Each is a refit, so the cap
+/// bounds a run, not a typical one.
+pub const MAX_BOOT: usize = MAX_SAMPLES;
+/// Vertices of one region polygon: a region is a patch of a planform
+/// described by a few (the shipped files use 4). Refusing more keeps the
+/// simple-polygon check (quadratic in the vertices) cheap.
+pub const MAX_POLYGON_VERTICES: usize = 1000;
+/// Vertices of all the polygons of a region file: the overlap check is
+/// quadratic in the vertices of each pair of polygons whose boxes overlap,
+/// so this keeps a file's validation well under a second (the worst case,
+/// pie slices all sharing the centre, is timed by a test).
+pub const MAX_REGION_VERTICES: usize = 2_000;
+/// Swimming speed U (m/s), `[min, max]`: 1 mm/s to 100 m/s, ten times the
+/// fastest fish.
+pub const FLOW_SPEED_M_S: [f64; 2] = [1e-3, 100.0];
+/// Fin-beat frequency f (Hz), `[min, max]`: one beat in about 17 minutes
+/// to 1 kHz, beyond any insect wing.
+pub const FLOW_FREQUENCY_HZ: [f64; 2] = [1e-3, 1000.0];
+/// Fluid density (kg/m^3), `[min, max]`: thin air (0.01) to twice
+/// mercury's.
+pub const FLOW_DENSITY_KG_M3: [f64; 2] = [0.01, 30_000.0];
+/// Gauge length of a tensile record (mm), `[min, max]`: the cross-bracing
+/// between adjacent radials is millimetres to centimetres long (the
+/// shipped records: 18 to 44 mm), so a value outside is a unit typed
+/// wrong (µm or m given as mm).
+pub const GAUGE_LENGTH_MM: [f64; 2] = [1.0, 500.0];
+/// Period of a synthetic track (s), `[min, max]`.
+pub const TRACK_PERIOD_S: [f64; 2] = [1e-3, 1e4];
+/// Cycles a synthetic track spans, `[min, max]`.
+pub const TRACK_CYCLES: [f64; 2] = [1e-2, 1e4];
+/// Noise SD of a synthetic track, as a fraction of the clean
+/// peak-to-peak displacement, `[min, max]`: ten times the signal is
+/// already pure noise.
+pub const TRACK_NOISE: [f64; 2] = [0.0, 10.0];
+/// Image scale of a synthetic DeepLabCut track (px per mm), `[min, max]`.
+pub const TRACK_PX_PER_MM: [f64; 2] = [1e-2, 1e4];
+/// |image y| of the rest plane of a synthetic DeepLabCut track (px).
+pub const TRACK_MAX_ZERO_PX: f64 = 1e6;
+
+/// Refuses float `v` of `item` (named as the user gave it, with its
+/// `unit`) outside `[lo, hi]`, NaN and infinities included.
+pub(crate) fn check_range(item: &str, v: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<()> {
+    if !(v >= lo && v <= hi) {
+        return Err(Error::setting(item, range_reason(v, [lo, hi], unit)));
+    }
+    Ok(())
+}
+
+/// Why `v` is refused by [`check_range`] (for errors of another kind).
+pub(crate) fn range_reason(v: f64, [lo, hi]: [f64; 2], unit: &str) -> String {
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    format!("{v} is outside {lo}{unit} to {hi}{unit} (see docs/reference-exit-codes.md#limits-of-the-inputs)")
+}
+
+// End of the issue 29 block.
+
 /// Refuses count `n` of `item` (named as the user gave it, e.g. `--steps`)
 /// above `max`.
 pub(crate) fn check_count(item: &str, n: usize, max: usize) -> Result<()> {
