@@ -276,9 +276,13 @@ pub(crate) fn generate_chains(p: &SynthParams) -> Result<Vec<Vec<Point3<f64>>>> 
     let tip_arc = cum[tip];
     let (lo, hi) = (p.margin_inset * total, (1.0 - p.margin_inset) * total);
     let r_n = p.radials;
-    // The radial nearest the tip's share of the arc ends exactly at the tip.
+    // The radial nearest the tip's share of the arc ends exactly at the tip;
+    // one before the last, so the last ends at the trailing margin, except
+    // with 2 radials, where the second ends at the tip (r_tip >= 1 keeps
+    // the leading share's division defined; with r_tip = R - 1 the trailing
+    // share is empty).
     let r_tip = (((tip_arc - lo) / (hi - lo)) * (r_n - 1) as f64).round() as usize;
-    let r_tip = r_tip.clamp(1, r_n - 2);
+    let r_tip = r_tip.min(r_n - 2).max(1);
     let mut chains = Vec::with_capacity(r_n);
     for r in 0..r_n {
         let root = Point2::new(p.root_x, p.chord * r as f64 / (r_n - 1) as f64);
