@@ -34,6 +34,7 @@
 
 use crate::error::{Error, InputError, PolygonFault, Result};
 use crate::model::kinematics::Workspace;
+use crate::model::limits;
 use crate::model::skeleton::Skeleton;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -245,6 +246,26 @@ fn polygon_fault(p: &[[f64; 2]]) -> Option<PolygonFault> {
     None
 }
 
+/// The box [u_min, v_min, u_max, v_max] of polygon `p`.
+fn bounding_box(p: &[[f64; 2]]) -> [f64; 4] {
+    p.iter().fold(
+        [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, v| {
+            [
+                b[0].min(v[0]),
+                b[1].min(v[1]),
+                b[2].max(v[0]),
+                b[3].max(v[1]),
+            ]
+        },
+    )
+}
+
 /// A point inside both simple polygons, if their interiors share area.
 ///
 /// The boundary of a shared area consists of pieces of the two boundaries.
@@ -332,6 +353,13 @@ impl RegionSet {
             if r.n == 0 {
                 return Err(bad(at.n, InputError::RegionSamples { region }));
             }
+            if r.polygon.len() > limits::MAX_POLYGON_VERTICES {
+                let (item, max) = (
+                    format!("vertices of region {region}"),
+                    limits::MAX_POLYGON_VERTICES,
+                );
+                return Err(bad(at.polygon, InputError::TooMany { item, max }));
+            }
             if let Some(fault) = polygon_fault(&r.polygon) {
                 return Err(bad(
                     at.polygon,
@@ -339,8 +367,24 @@ impl RegionSet {
                 ));
             }
         }
+        let vertices: usize = self.regions.iter().map(|r| r.polygon.len()).sum();
+        if vertices > limits::MAX_REGION_VERTICES {
+            let (item, max) = ("polygon vertices".into(), limits::MAX_REGION_VERTICES);
+            return Err(bad(None, InputError::TooMany { item, max }));
+        }
+        let boxes: Vec<[f64; 4]> = self
+            .regions
+            .iter()
+            .map(|r| bounding_box(&r.polygon))
+            .collect();
         for (i, a) in self.regions.iter().enumerate() {
             for (j, b) in self.regions.iter().enumerate().skip(i + 1) {
+                // Interiors share area only if the boxes' interiors do; the
+                // box test spares the quadratic probe for most pairs.
+                let (p, q) = (boxes[i], boxes[j]);
+                if p[2] <= q[0] || q[2] <= p[0] || p[3] <= q[1] || q[3] <= p[1] {
+                    continue;
+                }
                 if let Some([u, v]) = overlap_point(&a.polygon, &b.polygon) {
                     let line = lines.get(j).and_then(|l| l.polygon);
                     return Err(bad(

@@ -70,6 +70,7 @@ pub(super) fn check(
             format!("{c} must be a positive number of mm"),
         ));
     }
+    crate::model::limits::check_count("boot", settings.boot, crate::model::limits::MAX_BOOT)?;
     if settings.ci == CiMethod::Bootstrap && settings.boot < MIN_BOOT {
         return Err(Error::setting(
             "boot",

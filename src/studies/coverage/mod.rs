@@ -33,6 +33,7 @@ use crate::analysis::fit::{fit_track, CiMethod, FitSettings, FitStatus, NX, UNKN
 use crate::error::{Error, InputError, Result};
 use crate::io::OutputSet;
 use crate::model::gait::Gait;
+use crate::model::limits;
 use crate::model::skeleton::Skeleton;
 use crate::request::{Report, Unknown};
 use crate::solvers::progress::{Counter, OnProgress};
@@ -329,6 +330,16 @@ fn check(file: &ProblemFile, p: &CoverageProblem) -> Result<()> {
             format!(
                 "`replicates` = {}: must lie in 1..={MAX_REPLICATES}",
                 p.replicates
+            ),
+        ));
+    }
+    if p.boot > limits::MAX_BOOT {
+        return Err(bad(
+            file,
+            format!(
+                "`boot` = {}: above the limit of {}",
+                p.boot,
+                limits::MAX_BOOT
             ),
         ));
     }
