@@ -41,6 +41,7 @@ pub mod theodorsen;
 use crate::error::{Error, Result};
 use crate::model::gait::{Gait, N_PARAMS};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
+use crate::model::limits;
 use crate::model::skeleton::{tip_radial, Skeleton};
 use garrick::{mean, mean_derivative, Section};
 use nalgebra::Complex;
@@ -75,21 +76,18 @@ impl FlowConditions {
         }
     }
 
-    /// Refuses non-positive or non-finite values.
+    /// Refuses values outside their physical ranges
+    /// ([`limits::FLOW_SPEED_M_S`], [`limits::FLOW_FREQUENCY_HZ`],
+    /// [`limits::FLOW_DENSITY_KG_M3`]), NaN and infinities included.
     pub fn validate(&self) -> Result<()> {
-        for (name, v) in [
-            ("speed", self.speed),
-            ("frequency", self.frequency),
-            ("density", self.density),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::setting(
-                    name,
-                    format!("{v} must be a positive number"),
-                ));
-            }
-        }
-        Ok(())
+        limits::check_range("speed", self.speed, limits::FLOW_SPEED_M_S, "m/s")?;
+        limits::check_range("frequency", self.frequency, limits::FLOW_FREQUENCY_HZ, "Hz")?;
+        limits::check_range(
+            "density",
+            self.density,
+            limits::FLOW_DENSITY_KG_M3,
+            "kg/m^3",
+        )
     }
 }
 
@@ -418,7 +416,7 @@ pub fn estimate(
             strouhal: std::array::from_fn(|p| st_per_mm * (ws.dtip[k_hi][p] - ws.dtip[k_lo][p])),
         }
     });
-    Ok(HydroEstimate {
+    let e = HydroEstimate {
         thrust_n: thrust,
         power_w: power,
         efficiency,
@@ -427,7 +425,51 @@ pub fn estimate(
         tip_amplitude_mm: amp,
         strips,
         gradient,
-    })
+    };
+    if !e.is_finite() {
+        return Err(Error::setting(
+            "flow",
+            format!(
+                "speed {} m/s, frequency {} Hz and density {} kg/m^3 give a non-finite thrust or power on this fin: choose a flow nearer the fin's own",
+                flow.speed, flow.frequency, flow.density
+            ),
+        ));
+    }
+    Ok(e)
+}
+
+impl HydroEstimate {
+    /// Whether every number of the estimate is finite.
+    fn is_finite(&self) -> bool {
+        let strips = self.strips.iter().flat_map(|s| {
+            [
+                s.reduced_frequency,
+                s.heave_amplitude_mm,
+                s.thrust_n,
+                s.power_w,
+            ]
+        });
+        let gradient = self.gradient.iter().flat_map(|g| {
+            g.thrust_n
+                .iter()
+                .chain(&g.power_w)
+                .chain(&g.strouhal)
+                .chain(g.efficiency.iter().flatten())
+                .copied()
+        });
+        [
+            self.thrust_n,
+            self.power_w,
+            self.strouhal,
+            self.reduced_frequency,
+            self.tip_amplitude_mm,
+        ]
+        .into_iter()
+        .chain(self.efficiency)
+        .chain(strips)
+        .chain(gradient)
+        .all(f64::is_finite)
+    }
 }
 
 /// Samples of the first maximum and the first minimum.
