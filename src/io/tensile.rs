@@ -389,21 +389,30 @@ pub fn parse_record(bytes: &[u8], path: &Path, sidecar: Option<&Descriptors>) ->
     let d = own.merge(sidecar)?;
     let (g_text, g_at) = d.take(0, path)?;
     let gauge = g_text.parse::<f64>().ok().filter(|g| g.is_finite());
+    let range = crate::model::limits::GAUGE_LENGTH_MM;
     let gauge = match gauge {
-        Some(g) if g > 0.0 => g,
+        Some(g) if g >= range[0] && g <= range[1] => g,
         _ => {
+            let reason = match gauge {
+                Some(g) if g > 0.0 => format!(
+                    "the gauge length of {}: {} (a length in µm or m typed as mm?)",
+                    path.display(),
+                    crate::model::limits::range_reason(g, range, "mm")
+                ),
+                _ => format!(
+                    "the gauge length of {} must be a positive number of mm",
+                    path.display()
+                ),
+            };
             return Err(Error::input(
                 &g_at.file,
                 g_at.line,
                 InputError::OutOfRange {
                     item: "gauge_length_mm".into(),
                     value: g_text,
-                    reason: format!(
-                        "the gauge length of {} must be a positive number of mm",
-                        path.display()
-                    ),
+                    reason,
                 },
-            ))
+            ));
         }
     };
     check_displacement(&disp, &lines, gauge, path)?;
