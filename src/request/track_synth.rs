@@ -160,12 +160,26 @@ struct Made<'a> {
     dlc_config_out: Option<PathBuf>,
 }
 
+impl TrackSynthRequest {
+    /// The DeepLabCut layout of the track (its likelihood stream seeded
+    /// one past the noise's).
+    fn dlc_synth(&self) -> DlcSynth {
+        DlcSynth {
+            px_per_mm: self.px_per_mm,
+            zero_px: self.zero_px,
+            dropout: self.dropout,
+            seed: self.seed.wrapping_add(1),
+        }
+    }
+}
+
 impl Request for TrackSynthRequest {
     const KIND: &'static str = "track_synth";
     type Answer = TrackSynthAnswer;
 
     fn validate(&self) -> Result<()> {
         self.gait.validate()?;
+        self.dlc_synth().validate()?;
         if self.format == Format::Dlc && self.dlc_config_out.is_none() {
             return Err(Error::setting("dlc_config_out", NEEDS_SIDECAR));
         }
@@ -340,12 +354,7 @@ impl Made<'_> {
             "Lines starting with # are a raygait extension: DeepLabCut itself writes none (pandas: comment=\"#\")".into(),
         );
         header.push(format!("Remake byte for byte with: {command}"));
-        let d = DlcSynth {
-            px_per_mm: a.px_per_mm,
-            zero_px: a.zero_px,
-            dropout: a.dropout,
-            seed: a.seed.wrapping_add(1),
-        };
+        let d = a.dlc_synth();
         let (csv, config) = crate::io::track::dlc_csv(track, &header, skel.chord(), &d);
         let side = self
             .dlc_config_out

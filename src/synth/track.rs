@@ -57,27 +57,15 @@ pub struct SynthTrack {
 
 /// Makes a synthetic track of `p.gait` on `skel`.
 pub fn synth_track(skel: &Skeleton, p: &TrackSynth) -> Result<SynthTrack> {
-    if !(p.period_s.is_finite() && p.period_s > 0.0) {
-        return Err(Error::setting(
-            "period",
-            "must be a positive number of seconds",
-        ));
-    }
+    limits::check_range("period", p.period_s, limits::TRACK_PERIOD_S, "s")?;
     if p.frames < 2 {
         return Err(Error::setting("frames", "need at least 2 frames"));
     }
     limits::check_count("frames", p.frames, limits::MAX_FRAMES)?;
     let per_frame = 2 + 3 * p.stations.len() as u128;
     limits::check_memory("frames", 8 * per_frame * p.frames as u128)?;
-    if !(p.cycles.is_finite() && p.cycles > 0.0) {
-        return Err(Error::setting("cycles", "must be a positive number"));
-    }
-    if !(p.noise.is_finite() && p.noise >= 0.0) {
-        return Err(Error::setting(
-            "noise",
-            "must be a fraction >= 0 of the peak-to-peak displacement",
-        ));
-    }
+    limits::check_range("cycles", p.cycles, limits::TRACK_CYCLES, "")?;
+    limits::check_range("noise", p.noise, limits::TRACK_NOISE, "")?;
     let mut sorted = p.stations.clone();
     sorted.sort_by(f64::total_cmp);
     if sorted.windows(2).any(|w| w[0] == w[1]) || sorted.is_empty() {
@@ -100,7 +88,16 @@ pub fn synth_track(skel: &Skeleton, p: &TrackSynth) -> Result<SynthTrack> {
         });
     let sd = p.noise * (hi - lo);
     let mut rng = SplitMix64(p.seed);
-    let z_mm = clean.iter().map(|z| z + sd * rng.normal()).collect();
+    let z_mm: Vec<f64> = clean.iter().map(|z| z + sd * rng.normal()).collect();
+    if let Some(k) = z_mm.iter().position(|z| !z.is_finite()) {
+        return Err(Error::setting(
+            "noise",
+            format!(
+                "frame {} comes out non-finite: give a smaller noise",
+                k / n + 1
+            ),
+        ));
+    }
     Ok(SynthTrack {
         stations: p.stations.clone(),
         times,
@@ -122,6 +119,23 @@ pub struct DlcSynth {
     pub dropout: f64,
     /// Seed of the likelihood/dropout stream.
     pub seed: u64,
+}
+
+impl DlcSynth {
+    /// Refuses a scale outside [`limits::TRACK_PX_PER_MM`], a rest-plane y
+    /// beyond [`limits::TRACK_MAX_ZERO_PX`] and a dropout outside [0, 1],
+    /// NaN included: values whose file the track reader would refuse.
+    pub fn validate(&self) -> Result<()> {
+        limits::check_range(
+            "px_per_mm",
+            self.px_per_mm,
+            limits::TRACK_PX_PER_MM,
+            "px/mm",
+        )?;
+        let z = limits::TRACK_MAX_ZERO_PX;
+        limits::check_range("zero_px", self.zero_px, [-z, z], "px")?;
+        limits::check_range("dropout", self.dropout, [0.0, 1.0], "")
+    }
 }
 
 /// The scorer of a synthetic DeepLabCut track.
