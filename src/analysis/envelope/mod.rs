@@ -459,6 +459,17 @@ impl Study {
         Model::new(&self.skel, &self.limits, self.config.target)
     }
 
+    /// Refuses a sweep on `threads` workers that could not start (too
+    /// many threads; a model, workspace or objective that cannot be
+    /// built, such as a flow out of range) before anything is written.
+    pub fn ready(&self, threads: usize) -> Result<()> {
+        crate::model::limits::check_count("threads", threads, crate::model::limits::MAX_THREADS)?;
+        let model = self.model()?;
+        self.workspace()?;
+        self.goal(&model)?;
+        Ok(())
+    }
+
     /// A workspace for [`Study::cell`].
     pub fn workspace(&self) -> Result<Workspace> {
         Workspace::uniform(&self.skel, self.settings.steps, EvalOptions::default())
@@ -566,10 +577,8 @@ impl Study {
         done: &(dyn Fn(&Cell) -> Result<()> + Sync),
     ) -> Result<Vec<Cell>> {
         use rayon::prelude::*;
-        crate::model::limits::check_count("threads", threads, crate::model::limits::MAX_THREADS)?;
+        self.ready(threads)?;
         let model = self.model()?;
-        self.workspace()?;
-        self.goal(&model)?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()

@@ -84,11 +84,16 @@ pub fn run(
     let mine: Vec<usize> = (0..total)
         .filter(|&k| shard.is_none_or(|s| s.owns(k)))
         .collect();
+    // A run that cannot start is refused before it makes the checkpoint,
+    // so it leaves nothing behind.
+    study.ready(threads)?;
     // Held from the start, so a second run into the folder is refused
     // before it touches the checkpoint, which lives in the folder itself.
     let out = OutputSet::open(out_dir)?;
+    let made_folder = !out.target().is_dir();
     crate::io::create_folder(out_dir)?;
     let ckpt = out_dir.join(checkpoint_name(shard));
+    let existed = std::fs::symlink_metadata(&ckpt).is_ok();
     let resumed = read_checkpoint(&ckpt, study, shard)?;
     let mut notes = out.warnings().to_vec();
     if resumed.torn_tail {
@@ -104,12 +109,29 @@ pub fn run(
         .filter(|k| !resumed.cells.contains_key(k))
         .collect();
     let counter = Counter::resume(mine.len() - todo.len(), mine.len(), progress);
+    let appended = std::sync::atomic::AtomicUsize::new(0);
     let record = |cell: &Cell| -> Result<()> {
         file.append(cell)?;
+        appended.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         counter.tick();
         go_on()
     };
-    let fresh = study.compute(&todo, threads, &record)?;
+    let fresh = match study.compute(&todo, threads, &record) {
+        Ok(fresh) => fresh,
+        Err(e) => {
+            // A checkpoint this run made and put no cell in would only
+            // stand in the way of the next run.
+            if !existed && appended.into_inner() == 0 {
+                drop(file);
+                let _ = std::fs::remove_file(&ckpt);
+                if made_folder {
+                    // Only an empty folder: removes nothing of anyone's.
+                    let _ = std::fs::remove_dir(out_dir);
+                }
+            }
+            return Err(e);
+        }
+    };
     file.sync()?;
     let computed = fresh.len();
     let mut all = resumed.cells;
