@@ -3,6 +3,7 @@
 //! bounded before anything is allocated (`limits`); messages a person can
 //! act on (`messages`); envelope cells checked for meaning (`cells`).
 
+mod bounds;
 mod cells;
 mod cli_props;
 mod fit_period;
