@@ -293,9 +293,13 @@ fn a_member_made_special_during_a_run_is_refused_at_commit_with_the_folder_untou
     std::os::unix::fs::symlink("../a.csv", out.join("sub/link")).expect("link");
     let e = set.commit().expect_err("refused");
     let msg = e.to_string();
-    assert!(
-        msg.starts_with(&format!("{}: is a symlink", out.join("sub/link").display())),
-        "{msg}"
+    // The message docs/reference-exit-codes.md quotes.
+    assert_eq!(
+        msg,
+        format!(
+            "{}: is a symlink inside an output folder, which holds only files and folders: raygait would replace it by a regular file, so nothing was written; move it out, or choose another output folder",
+            out.join("sub/link").display()
+        )
     );
     assert_eq!(
         std::fs::read_to_string(out.join("a.csv")).expect("a"),
