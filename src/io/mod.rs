@@ -58,12 +58,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     }
 }
 
+/// A file made in memory: where it goes and its bytes.
+pub type FileBytes = (PathBuf, Vec<u8>);
+
 /// Writes several files, each as [`write_atomic`] does, after checking
 /// that none of their paths is a folder or lies under a file: a set that
 /// cannot be written whole is refused before any of it is written. (Files
 /// in one folder are better staged with an [`OutputSet`], which also
 /// survives a failure between two writes.)
-pub fn write_set(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+pub fn write_set(files: &[FileBytes]) -> Result<()> {
     for (path, _) in files {
         if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
             return Err(Error::output(

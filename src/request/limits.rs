@@ -7,6 +7,7 @@ use super::{Answer, Outcome, Place, Request, Unknown};
 use crate::analysis::tensile::{analyze, Analysis, LimitsReport};
 use crate::error::{Error, Result};
 use crate::io::tensile::{load_tests, read_sites};
+use crate::io::FileBytes;
 use crate::solvers::progress::OnProgress;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -217,7 +218,7 @@ pub struct LimitsOutput {
 /// set or the new one), the others (a `plot_dir` or `samples_csv` named
 /// elsewhere) as a [`crate::io::write_set`] just before the folder's commit.
 /// Returns the set's warning lines.
-fn write_with_folder(dir: &Path, files: Vec<(PathBuf, Vec<u8>)>) -> Result<Vec<String>> {
+fn write_with_folder(dir: &Path, files: Vec<FileBytes>) -> Result<Vec<String>> {
     let out = crate::io::OutputSet::open(dir)?;
     let (inside, outside): (Vec<_>, Vec<_>) =
         files.into_iter().partition(|(p, _)| p.starts_with(dir));
@@ -251,7 +252,7 @@ fn limits_files(
     tests: &[PathBuf],
     sites_files: &[PathBuf],
     out: &LimitsOutput,
-) -> Result<(Analysis, Vec<(PathBuf, Vec<u8>)>)> {
+) -> Result<(Analysis, Vec<FileBytes>)> {
     let sites = sites_files
         .iter()
         .map(|p| read_sites(p))
