@@ -204,10 +204,22 @@ const HEADER: &str = "time_s,load_N,displacement_mm";
 #[test]
 fn a_gauge_length_too_small_for_its_strains_is_refused_at_the_row_not_panicked_on() {
     let dir = temp_dir("tiny-gauge");
+    // 1e-300 mm is below the plausible range (issue 29): refused at its line.
     let p = record(&dir, "1e-300", HEADER, ["0", "1", "2"]);
     let e = read_record(&p, None).expect_err("refused");
     assert!(
-        matches!(e.input_error(), Some(InputError::StrainTooLarge { gauge, .. }) if *gauge == 1e-300),
+        matches!(e.input_error(), Some(InputError::OutOfRange { item, .. }) if item == "gauge_length_mm"),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string().starts_with(&format!("{}:1:", p.display())),
+        "{e}"
+    );
+    // The smallest plausible gauge with strains past 1000%: at the row.
+    let p = record(&dir, "1", HEADER, ["0", "10", "20"]);
+    let e = read_record(&p, None).expect_err("refused");
+    assert!(
+        matches!(e.input_error(), Some(InputError::StrainTooLarge { gauge, .. }) if *gauge == 1.0),
         "{e:?}"
     );
     assert!(
@@ -230,7 +242,7 @@ fn a_gauge_length_too_small_for_its_strains_is_refused_at_the_row_not_panicked_o
     assert_eq!(code, 1, "{out}{err}");
     assert!(!err.contains("panicked"), "{err}");
     // 1000% is the most a record may reach; just under it is read.
-    let p = record(&dir, "0.2", HEADER, ["0", "1", "1.99"]);
+    let p = record(&dir, "1", HEADER, ["0", "5", "9.95"]);
     read_record(&p, None).expect("strain 9.95");
 }
 
