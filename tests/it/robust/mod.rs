@@ -3,9 +3,11 @@
 //! bounded before anything is allocated (`limits`); messages a person can
 //! act on (`messages`); envelope cells checked for meaning (`cells`).
 
+mod bounds;
 mod cells;
 mod cli_props;
 mod fit_period;
+mod folders;
 mod inputs;
 mod limits;
 mod messages;
