@@ -448,7 +448,7 @@ impl Context<'_> {
         }
         // Streams keyed by the point, not the thread: results do not
         // depend on how rayon splits the work.
-        let mut rng = SplitMix64(self.seed ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03));
+        let mut rng = SplitMix64::keyed(self.seed, index);
         let normal = Normal::standard();
         let weight = 1.0 / self.tissue_draws as f64;
         for _ in 0..self.tissue_draws {

@@ -3,9 +3,25 @@
 //! SplitMix64 (Steele, Lea & Flood 2014, "Fast splittable pseudorandom
 //! number generators"; constants of Vigna's `splitmix64.c`): a 64-bit state
 //! advanced by a fixed odd increment and mixed by two multiply-xorshift
-//! rounds. Normals come from Box–Muller, with `libm`'s logarithm and cosine
+//! rounds (the finalizer). A keyed stream (one per work item) starts from
+//! the finalizer applied to the seed and the key in turn, so two streams
+//! are shifted copies of each other only if their starting states differ
+//! by a small multiple of the increment: about 2^-52 per pair within a lag
+//! of a thousand, where a plain `seed ^ key * increment` start makes most
+//! streams of a small seed copies of their neighbours (issue 27). Normals come from Box–Muller, with `libm`'s logarithm and cosine
 //! so that a seed draws the same numbers, and a generator writes the same
 //! bytes, on every platform.
+
+/// The increment of the state: 2^64 over the golden ratio, odd.
+const GAMMA: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// SplitMix64's finalizer (Stafford's "Mix13"): a bijection of 64-bit words
+/// in which every input bit flips each output bit with probability near 1/2.
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
 
 /// A SplitMix64 stream; the tuple field is its state (the seed, at first).
 #[derive(Debug, Clone)]
@@ -15,17 +31,18 @@ impl SplitMix64 {
     /// The stream keyed by (`seed`, `key`): one per work item (a bootstrap
     /// replicate, a Monte Carlo replicate), so what an item draws depends
     /// on its key alone, not on which thread runs it or in what order.
+    /// The start is mix(mix(seed + g) ^ key), g the increment: for one
+    /// seed, distinct keys give distinct starts (mix is a bijection), and
+    /// nearby seeds or keys give unrelated ones. Seed and key play
+    /// different parts, so (a, b) and (b, a) are different streams.
     pub fn keyed(seed: u64, key: u64) -> SplitMix64 {
-        SplitMix64(seed ^ key.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+        SplitMix64(mix(mix(seed.wrapping_add(GAMMA)) ^ key))
     }
 
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0 = self.0.wrapping_add(GAMMA);
+        mix(self.0)
     }
 
     /// Uniform in [0, 1), from the top 53 bits of one draw.
