@@ -567,3 +567,49 @@ fn documented_animal_runs_sit_in_the_cruising_strouhal_band() {
         );
     }
 }
+
+/// A gait that makes drag (the chord-wise wave running forward against a
+/// fast flow) has no Froude efficiency: `None` in the library, `null` in the
+/// JSON, "undefined" for a person; where thrust and power are positive the
+/// efficiency is T U / P.
+#[test]
+fn a_drag_producing_gait_has_no_efficiency() {
+    let skel = skeleton("cownose");
+    let drag = Gait::from_degrees(1.45, -1.0, 0.2, 0.5, 0.0);
+    let fast = FlowConditions::sea_water(5.0, 1.0);
+    let e = run(&skel, &drag, &fast, true);
+    assert!(e.thrust_n < 0.0 && e.power_w > 0.0, "{e:?}");
+    assert_eq!(e.efficiency, None);
+    assert_eq!(e.gradient.expect("gradient").efficiency, None);
+    let slow = FlowConditions::sea_water(0.5, 1.0);
+    let e = run(&skel, &drag, &slow, false);
+    assert!(e.thrust_n > 0.0 && e.power_w > 0.0, "{e:?}");
+    let eta = e.efficiency.expect("thrust and power positive");
+    assert!((eta - e.thrust_n * 0.5 / e.power_w).abs() < 1e-15, "{eta}");
+    let sk = shipped("data/skeletons/cownose.csv");
+    let args = [
+        "hydro",
+        "--skeleton",
+        sk.to_str().unwrap(),
+        "--theta-max",
+        "1.45",
+        "--nc",
+        "-1",
+        "--ns",
+        "0.2",
+        "--delta",
+        "0.5",
+        "--speed",
+        "5",
+        "--frequency",
+        "1",
+    ];
+    let (code, out, err) = raygait(&[&args[..], &["--json"]].concat(), None);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["thrust_n"].as_f64().unwrap() < 0.0, "{out}");
+    assert!(v["efficiency"].is_null(), "{out}");
+    let (code, out, err) = raygait(&args, None);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("Froude efficiency undefined"), "{out}");
+}

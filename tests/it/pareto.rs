@@ -71,6 +71,8 @@ fn pareto_front_is_monotone_feasible_and_not_dominated_by_a_scan() {
         let est = estimate(&skel, &mut hw, &g, &flow()).unwrap();
         assert!((est.thrust_n - p.thrust_n).abs() <= 1e-12 * p.thrust_n.abs());
         assert!((est.efficiency.unwrap() - p.efficiency).abs() <= 1e-12);
+        // An efficiency exists only where the fin makes thrust.
+        assert!(p.thrust_n > 0.0, "{p:?}");
         if let Some(f) = p.thrust_floor_n {
             assert!(p.thrust_n >= f, "{p:?}");
         }

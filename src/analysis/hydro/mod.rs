@@ -163,8 +163,8 @@ pub struct HydroEstimate {
     pub thrust_n: f64,
     /// Mean input power (W).
     pub power_w: f64,
-    /// Froude efficiency thrust*U/power; `None` when the power is not
-    /// positive (no motion).
+    /// Froude efficiency thrust*U/power; `None` when the mean thrust or
+    /// the power is not positive (a drag-producing gait, or no motion).
     pub efficiency: Option<f64>,
     /// St = f*A/U, A the tip's peak-to-peak height.
     pub strouhal: f64,
@@ -183,7 +183,7 @@ impl HydroEstimate {
     /// The summary a person reads.
     pub fn human(&self) -> String {
         let eff = self.efficiency.map_or_else(
-            || "undefined (no input power)".into(),
+            || "undefined (no positive thrust or no input power)".into(),
             |e| format!("{e:.3}"),
         );
         let mut s = format!(
@@ -404,7 +404,9 @@ pub fn estimate(
     let amp = ws.kin.margin_z(k_hi, tip) - ws.kin.margin_z(k_lo, tip);
     let st_per_mm = flow.frequency / (MM * flow.speed);
     let [thrust, power] = total;
-    let efficiency = (power > 0.0).then(|| thrust * flow.speed / power);
+    // Froude efficiency is useful power over input power: a gait whose mean
+    // thrust is not positive does no useful work, and has none.
+    let efficiency = (power > 0.0 && thrust > 0.0).then(|| thrust * flow.speed / power);
     let gradient = ws.settings.gradient.then(|| {
         let [dt, dp] = dtotal;
         HydroGradient {

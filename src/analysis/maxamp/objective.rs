@@ -121,7 +121,7 @@ impl Objective {
     }
 
     /// The objective's value in a hydro estimate; `None` where it is
-    /// undefined (no input power) or `self` is the amplitude.
+    /// undefined (no positive thrust or no input power) or `self` is the amplitude.
     pub(crate) fn of_estimate(self, est: &HydroEstimate) -> Option<f64> {
         match self {
             Objective::Amplitude => None,
@@ -297,7 +297,7 @@ impl<'a> Goal<'a> {
 
     /// The value at `gait`. `ws` holds the model's kinematics evaluated at
     /// `gait` (the amplitude reads it). `None` where the objective is
-    /// undefined (no input power), not finite, or the thrust is under the
+    /// undefined (no positive thrust or no input power), not finite, or the thrust is under the
     /// floor ([`Goal::with_thrust_floor`]).
     pub fn value(&mut self, ws: &Workspace, gait: &Gait) -> Result<Option<f64>> {
         let v = match &mut self.hydro {
@@ -371,7 +371,7 @@ pub struct HydroSummary {
     pub thrust_n: f64,
     /// Mean input power (W).
     pub power_w: f64,
-    /// Froude efficiency; `null` without input power.
+    /// Froude efficiency; `null` without positive thrust or input power.
     pub efficiency: Option<f64>,
     /// Strouhal number f*A/U, A the tip's peak-to-peak height.
     pub strouhal: f64,

@@ -53,7 +53,7 @@ pub struct Table1Point {
     pub gait: GaitDeg,
     /// Mean thrust (N).
     pub thrust_n: f64,
-    /// Froude efficiency; `null` without input power.
+    /// Froude efficiency; `null` without positive thrust or input power.
     pub efficiency: Option<f64>,
     /// Whether every link is within its limit.
     pub feasible: bool,
