@@ -322,13 +322,27 @@ fn coverage_refuses_bad_problems_by_name() {
 
 #[test]
 fn shipped_coverage_problems_load_with_the_documented_skeletons() {
-    for (name, replicates, methods) in [("coverage", 1000, 2), ("coverage_bootstrap", 300, 3)] {
+    let default_seed = raygait::analysis::fit::FitSettings::default().seed;
+    for (name, replicates, methods, boot_seed) in [
+        ("coverage", 1000, 2, None),
+        ("coverage_bootstrap", 300, 3, None),
+        (
+            "coverage_bootstrap_default_seed",
+            300,
+            1,
+            Some(default_seed),
+        ),
+    ] {
         let path = shipped(&format!("problems/paper/{name}.toml"));
         let lp = raygait::studies::problem::load_problem(&path).expect("loads");
         let Problem::Coverage(p) = lp.problem else {
             panic!("{name}: not a coverage problem")
         };
-        assert_eq!((p.replicates, p.methods.len()), (replicates, methods));
+        assert_eq!(
+            (p.replicates, p.methods.len(), p.boot_seed, p.seed),
+            (replicates, methods, boot_seed, 2016),
+            "{name}"
+        );
         let names: Vec<&str> = p.skeletons.iter().map(|s| s.name.as_str()).collect();
         assert_eq!(names, ["cownose", "atlantic", "generated"]);
         for s in &p.skeletons[..2] {
@@ -340,4 +354,28 @@ fn shipped_coverage_problems_load_with_the_documented_skeletons() {
         let skel = raygait::synth::skeleton::generate(&spec.params()).expect("generates");
         assert_eq!((skel.radials(), skel.max_segments()), (24, 22));
     }
+}
+
+/// `boot_seed` fixes every fit's `--seed`, as a user's fits have it, and
+/// leaves the truths and tracks as they were drawn.
+#[test]
+fn a_fixed_boot_seed_runs_every_fit_at_that_seed_on_the_same_truths() {
+    let (file, drawn) = coverage_problem(&problem_text(2, r#""bootstrap""#, ""));
+    let (file1, fixed) = coverage_problem(&problem_text(2, r#""bootstrap""#, "boot_seed = 1"));
+    let a = evaluate_coverage(&file, &drawn, &|_, _| {})
+        .expect("runs")
+        .0;
+    let b = evaluate_coverage(&file1, &fixed, &|_, _| {})
+        .expect("runs")
+        .0;
+    assert_eq!(b.boot_seed, Some(1));
+    for (x, y) in a.replicate_fits.iter().zip(&b.replicate_fits) {
+        assert_eq!(
+            (x.truth, x.noise, x.track_seed),
+            (y.truth, y.noise, y.track_seed)
+        );
+        assert_ne!(x.boot_seed, 1);
+        assert_eq!(y.boot_seed, 1);
+    }
+    assert!(b.markdown(&fixed.methods).contains("every fit at --seed 1"));
 }

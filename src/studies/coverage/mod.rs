@@ -26,7 +26,8 @@
 //! track's noise seed, the bootstrap's seed) from its own stream
 //! [`SplitMix64::keyed`]`(seed, k * 2^32 + i)`, so the truths, the tracks,
 //! the bootstrap draws and every covered/missed count depend on the seed
-//! alone, not on the number of threads. Only the times do, and the last
+//! alone, not on the number of threads. With `boot_seed` every fit runs at
+//! that one `--seed` instead, as a user's fits do; the other draws stay. Only the times do, and the last
 //! bits of a Wald interval: faer splits the SVD's sums by thread count.
 
 use crate::analysis::fit::{fit_track, CiMethod, FitSettings, FitStatus, NX, UNKNOWN_NAMES};
@@ -74,6 +75,12 @@ pub struct CoverageProblem {
     /// Bootstrap replicates of each bootstrap fit (at least 20).
     #[serde(default = "default_boot")]
     pub boot: usize,
+    /// The `--seed` of every fit; absent, each replicate draws its own
+    /// 64-bit seed from its stream. A user's `fit --ci bootstrap` runs at
+    /// one seed (the default 1), so the study at one fixed seed is the one
+    /// that speaks for it (issue 27).
+    #[serde(default)]
+    pub boot_seed: Option<u64>,
     /// Noise SD range [lo, hi], fractions of the clean peak-to-peak
     /// displacement; each replicate draws its level uniformly.
     #[serde(default = "default_noise")]
@@ -300,6 +307,8 @@ pub struct MethodCost {
 pub struct CoverageReport {
     /// Seed.
     pub seed: u64,
+    /// The `--seed` of every fit, when fixed.
+    pub boot_seed: Option<u64>,
     /// Replicates per skeleton.
     pub replicates: usize,
     /// The gait box.
@@ -444,7 +453,8 @@ fn draw(
         }
         let phase = rng.uniform();
         let noise = rng.range(p.noise[0], p.noise[1]);
-        let (track_seed, boot_seed) = (rng.next_u64(), rng.next_u64());
+        let (track_seed, drawn) = (rng.next_u64(), rng.next_u64());
+        let boot_seed = p.boot_seed.unwrap_or(drawn);
         let gait = Gait::from_degrees(theta, nc, ns, delta, phase);
         return Ok((gait, noise, track_seed, boot_seed));
     }
@@ -596,6 +606,7 @@ pub fn evaluate_coverage(
         .collect();
     let report = CoverageReport {
         seed: p.seed,
+        boot_seed: p.boot_seed,
         replicates: p.replicates,
         gaits: p.gaits,
         noise: p.noise,

@@ -88,8 +88,12 @@ impl CoverageReport {
             }
             v
         });
+        let fits = self.boot_seed.map_or_else(
+            || "each fit at its own drawn --seed".to_string(),
+            |b| format!("every fit at --seed {b}"),
+        );
         let mut out = format!(
-            "{} replicates per skeleton (seed {}), noise {}-{}% of peak-to-peak\n\n| method | parameter |",
+            "{} replicates per skeleton (seed {}, {fits}), noise {}-{}% of peak-to-peak\n\n| method | parameter |",
             self.replicates,
             self.seed,
             100.0 * self.noise[0],
