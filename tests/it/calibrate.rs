@@ -475,3 +475,136 @@ criterion = [{{ quantity = "max_share_of_limit", op = "at_most", value = 1.0 }}]
         "{stderr}"
     );
 }
+
+/// The cross-validation against a direct count: at each of 8 seeds the
+/// samples are those of a plain run at that seed, each judged by the
+/// findings kind on its own `skeleton synth` file; the rule's choice is
+/// that run's, and each finding's left-out choice the brute-force argmax
+/// of the other eleven (held, then worst margin, then lowest index).
+#[test]
+fn cross_validation_table_is_a_direct_count_over_its_seeds() {
+    let validate = [
+        "transplant_amplitude",
+        "transplant_instant",
+        "transplant_part2",
+    ];
+    let every: Vec<&str> = CALIBRATE.iter().chain(&validate).copied().collect();
+    let seeds: Vec<u64> = (1..=8).collect();
+    let dir = temp_dir("calibrate-cv");
+    calibrate_file(&dir, 3, &CALIBRATE, &validate, "");
+    let with_cv = std::fs::read_to_string(dir.join("calibrate.toml"))
+        .expect("problem")
+        .replace(
+            "seed = 7\n",
+            "seed = 7\ncv_seeds = [1, 2, 3, 4, 5, 6, 7, 8]\n",
+        );
+    std::fs::write(dir.join("calibrate.toml"), with_cv).expect("problem");
+    let (code, stdout, stderr) = run_in(&dir);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("cross-validation over 8 seeds (1, 2, 3, 4, 5, 6, 7, 8)"),
+        "{stdout}"
+    );
+    let report: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("out/calibrate.json")).expect("json"),
+    )
+    .expect("json");
+    let cv = &report["cross_validation"];
+    let (mut rule_holds, mut left_holds) = (BTreeMap::new(), BTreeMap::new());
+    for (k, &seed) in seeds.iter().enumerate() {
+        let sd = dir.join(format!("seed{seed}"));
+        std::fs::create_dir_all(&sd).expect("dir");
+        calibrate_file(&sd, 3, &CALIBRATE, &validate, "");
+        let text = std::fs::read_to_string(sd.join("calibrate.toml")).expect("problem");
+        std::fs::write(
+            sd.join("calibrate.toml"),
+            text.replace("seed = 7\n", &format!("seed = {seed}\n")),
+        )
+        .expect("problem");
+        let (code, _, stderr) = run_in(&sd);
+        assert_eq!(code, 0, "{stderr}");
+        let plain: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(sd.join("out/calibrate.json")).expect("json"),
+        )
+        .expect("json");
+        let runs: Vec<BTreeMap<String, (bool, f64)>> = plain["samples"]
+            .as_array()
+            .expect("samples")
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let p = &s["parameters"];
+                let seg = p["atlantic.segment_length"]
+                    .as_f64()
+                    .expect("seg")
+                    .to_string();
+                let alpha = p["atlantic.irjp_alpha_deg"]
+                    .as_f64()
+                    .expect("alpha")
+                    .to_string();
+                direct(&sd, i, &seg, &alpha)
+            })
+            .collect();
+        let got = &cv["per_seed"][k];
+        assert_eq!(got["seed"].as_u64(), Some(seed));
+        let rule = plain["chosen"]["index"].as_u64().expect("index") as usize;
+        assert_eq!(got["rule"].as_u64(), Some(rule as u64), "seed {seed}");
+        for id in &every {
+            *rule_holds.entry(*id).or_insert(0u64) += u64::from(runs[rule][*id].0);
+            let score = |run: &BTreeMap<String, (bool, f64)>| {
+                let others = every.iter().filter(|o| *o != id);
+                let held = others.clone().filter(|o| run[**o].0).count();
+                (
+                    held,
+                    others.map(|o| run[*o].1).fold(f64::INFINITY, f64::min),
+                )
+            };
+            let mut best = 0;
+            for (i, run) in runs.iter().enumerate() {
+                let (s, b) = (score(run), score(&runs[best]));
+                if s.0 > b.0 || (s.0 == b.0 && s.1 > b.1) {
+                    best = i;
+                }
+            }
+            let pick = &got["left_out"][*id];
+            assert_eq!(pick[0].as_u64(), Some(best as u64), "seed {seed} {id}");
+            assert_eq!(
+                pick[1].as_bool(),
+                Some(runs[best][*id].0),
+                "seed {seed} {id}"
+            );
+            *left_holds.entry(*id).or_insert(0u64) += u64::from(runs[best][*id].0);
+        }
+    }
+    let rows = cv["findings"].as_array().expect("findings");
+    assert_eq!(rows.len(), 12);
+    for (r, id) in rows.iter().zip(&every) {
+        assert_eq!(r["id"].as_str(), Some(*id));
+        assert_eq!(r["seeds"].as_u64(), Some(8));
+        assert_eq!(r["rule_holds"].as_u64(), Some(rule_holds[id]), "{id}");
+        assert_eq!(r["left_out_holds"].as_u64(), Some(left_holds[id]), "{id}");
+        assert!(
+            stdout.contains(&format!(
+                "| {id} | {} | {} of 8 | {} of 8 |",
+                r["role"].as_str().expect("role"),
+                rule_holds[id],
+                left_holds[id]
+            )),
+            "{id}: {stdout}"
+        );
+    }
+    // Fewer than 8 seeds, or a seed twice, is refused by name.
+    for seeds in ["[1, 2, 3]", "[1, 2, 3, 4, 5, 6, 7, 7]"] {
+        let text = std::fs::read_to_string(dir.join("calibrate.toml"))
+            .expect("problem")
+            .replace("[1, 2, 3, 4, 5, 6, 7, 8]", seeds);
+        std::fs::write(dir.join("bad.toml"), text).expect("problem");
+        let (code, _, stderr) =
+            raygait(&["run", dir.join("bad.toml").to_str().expect("path")], None);
+        assert_eq!(code, 1, "{seeds}");
+        assert!(
+            stderr.contains("bad.toml") && stderr.contains("`cv_seeds`"),
+            "{stderr}"
+        );
+    }
+}

@@ -185,13 +185,29 @@ fn failing(f: &[serde_json::Value]) -> BTreeSet<&str> {
 }
 
 /// On the reconstructed specimens (`problems/paper/reconstruct.toml`)
-/// every finding holds but `transplant_part2`, which holds in none of the
-/// 1024 sampled anatomies (docs/replication.md); on the first-wave
-/// specimens four failed.
+/// every finding holds but figure 11's three: `transplant_part2` holds in
+/// none of the 1024 sampled anatomies, and the transplant moves 0.68 of
+/// the cownose, above the two-sided ratio's 0.35-0.65 (docs/replication.md);
+/// on the first-wave specimens four failed.
 #[test]
-fn every_shipped_finding_holds_on_the_reconstructed_specimens_but_part_2_of_figure_11() {
+fn every_shipped_finding_holds_on_the_reconstructed_specimens_but_figure_11() {
     let f = shipped_findings("");
-    assert_eq!(failing(&f), BTreeSet::from(["transplant_part2"]), "{f:?}");
+    assert_eq!(
+        failing(&f),
+        BTreeSet::from([
+            "transplant_amplitude",
+            "transplant_instant",
+            "transplant_part2"
+        ]),
+        "{f:?}"
+    );
+    for id in ["transplant_amplitude", "transplant_instant"] {
+        let x = f.iter().find(|x| x["id"] == id).expect(id);
+        let r = x["measured"]["transplant_over_target"]
+            .as_f64()
+            .expect("ratio");
+        assert!(r > 0.65 && r < 0.75, "{id}: {r}");
+    }
     let legacy = shipped_findings("legacy_");
     assert_eq!(
         failing(&legacy),
@@ -213,4 +229,38 @@ fn every_shipped_finding_holds_on_the_reconstructed_specimens_but_part_2_of_figu
         stdout.contains(&format!("max z {target:6.2} mm")),
         "the transplant study's target {target:.2} mm not in: {stdout}"
     );
+}
+
+/// Both transplant readings of the shipped findings file judge the ratio
+/// two-sided, the paper's 15/30 within 0.15: a transplant that barely
+/// moves fails as one that moves like the target does.
+#[test]
+fn the_transplant_ratio_is_two_sided_about_one_half() {
+    let path = shipped("problems/paper/findings.toml");
+    let text = std::fs::read_to_string(&path).expect("findings");
+    let lp = raygait::studies::problem::parse_problem(&text, &path).expect("parses");
+    let raygait::studies::problem::Problem::Findings(p) = lp.problem else {
+        panic!("not a findings problem");
+    };
+    for id in ["transplant_amplitude", "transplant_instant"] {
+        let f = p.findings.iter().find(|f| f.id == id).expect(id);
+        let ratio: Vec<&Condition> = f
+            .criterion
+            .iter()
+            .filter(|c| c.quantity == "transplant_over_target")
+            .collect();
+        let holds = |r: f64| ratio.iter().all(|c| c.holds(r));
+        for (r, want) in [
+            (0.0, false),
+            (0.34, false),
+            (0.35, true),
+            (0.5, true),
+            (0.65, true),
+            (0.66, false),
+            (0.7, false),
+            (1.0, false),
+        ] {
+            assert_eq!(holds(r), want, "{id} at {r}");
+        }
+    }
 }

@@ -42,6 +42,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+pub mod crossval;
 mod report;
 
 /// The most samples a calibrate problem may ask for: each runs a whole
@@ -66,6 +67,12 @@ pub struct CalibrateProblem {
     pub calibrate: Vec<String>,
     /// Held-out findings, reported at the chosen sample.
     pub validate: Vec<String>,
+    /// Seeds of the cross-validation ([`crossval`]): at each, `samples`
+    /// new points are drawn and the choice is made again, by the rule and
+    /// with each finding left out in turn. Empty: none (at least 8 when
+    /// given).
+    #[serde(default)]
+    pub cv_seeds: Vec<u64>,
     /// The box, per specimen of the findings file (`[box.<specimen>]`).
     #[serde(rename = "box")]
     pub boxes: BTreeMap<String, SpecimenBox>,
@@ -182,6 +189,25 @@ pub struct Sample {
     /// Smallest margin over every calibration condition (None: refused or
     /// a non-finite measurement).
     pub worst_margin: Option<f64>,
+    /// Each finding to the smallest margin over its own conditions.
+    #[serde(skip)]
+    pub margins: BTreeMap<String, f64>,
+}
+
+impl Sample {
+    /// The findings of `ids` that hold here, and the smallest margin over
+    /// their conditions (`None` when it is not finite).
+    pub fn tally(&self, ids: &[String]) -> (usize, Option<f64>) {
+        let held = ids
+            .iter()
+            .filter(|id| self.holds.get(*id) == Some(&true))
+            .count();
+        let worst = ids
+            .iter()
+            .filter_map(|id| self.margins.get(id))
+            .fold(f64::INFINITY, |a, &m| a.min(m));
+        (held, worst.is_finite().then_some(worst))
+    }
 }
 
 /// One finding's robustness.
@@ -242,6 +268,8 @@ pub(crate) struct CalibrateReport {
     pub chosen: Chosen,
     /// Every sample.
     pub samples: Vec<Sample>,
+    /// The cross-validation over `cv_seeds`, when asked for.
+    pub cross_validation: Option<crossval::CrossValidation>,
 }
 
 fn bad(file: &ProblemFile, what: String) -> Error {
@@ -395,27 +423,22 @@ fn judge_sample(
                 holds: BTreeMap::new(),
                 calibrate_held: 0,
                 worst_margin: None,
+                margins: BTreeMap::new(),
             }
         }
     };
-    let mut worst = f64::INFINITY;
-    let mut held = 0;
-    for finding in report
+    let margins = report
         .findings
         .iter()
-        .filter(|x| p.calibrate.contains(&x.id))
-    {
-        held += usize::from(finding.holds);
-        for c in &finding.criterion {
-            let m = finding
-                .measured
-                .get(&c.quantity)
-                .copied()
-                .unwrap_or(f64::NAN);
-            worst = worst.min(c.margin(m));
-        }
-    }
-    Sample {
+        .map(|finding| {
+            let m = finding.criterion.iter().fold(f64::INFINITY, |a, c| {
+                let v = finding.measured.get(&c.quantity).copied();
+                a.min(c.margin(v.unwrap_or(f64::NAN)))
+            });
+            (finding.id.clone(), m)
+        })
+        .collect();
+    let mut s = Sample {
         index,
         parameters,
         refused: None,
@@ -424,19 +447,26 @@ fn judge_sample(
             .iter()
             .map(|x| (x.id.clone(), x.holds))
             .collect(),
-        calibrate_held: held,
-        worst_margin: worst.is_finite().then_some(worst),
-    }
+        calibrate_held: 0,
+        worst_margin: None,
+        margins,
+    };
+    (s.calibrate_held, s.worst_margin) = s.tally(&p.calibrate);
+    s
 }
 
 /// The sample with the most calibration findings holding, then the
 /// largest worst margin, then the lowest index.
 pub fn choose(samples: &[Sample]) -> Option<&Sample> {
+    choose_by(samples, |s| (s.calibrate_held, s.worst_margin))
+}
+
+/// The sample with the largest `key` (findings held, then worst margin,
+/// `None` lowest), then the lowest index.
+fn choose_by(samples: &[Sample], key: impl Fn(&Sample) -> (usize, Option<f64>)) -> Option<&Sample> {
     let key = |s: &Sample| {
-        (
-            s.calibrate_held,
-            s.worst_margin.unwrap_or(f64::NEG_INFINITY),
-        )
+        let (held, worst) = key(s);
+        (held, worst.unwrap_or(f64::NEG_INFINITY))
     };
     samples
         .iter()
@@ -519,20 +549,10 @@ pub(crate) fn evaluate_calibration(
     check_split(file, p, f)?;
     // On the files as given first: an error there is the findings file's.
     let on_files = evaluate_findings_on(&ff, f, &BTreeMap::new())?;
-    let mut rng = SplitMix64(p.seed);
-    let points: Vec<Vec<f64>> = (0..p.samples)
-        .map(|_| dims.iter().map(|d| rng.range(d.lo, d.hi)).collect())
-        .collect();
-    let done = Counter::new(points.len(), progress);
-    let samples: Vec<Sample> = points
-        .into_par_iter()
-        .enumerate()
-        .map(|(index, x)| {
-            let got = evaluate_point(&ff, f, &synth_params(p, &dims, &x));
-            done.tick();
-            judge_sample(index, p, &dims, &x, got)
-        })
-        .collect();
+    crossval::check_seeds(file, p)?;
+    let done = Counter::new(p.samples * (1 + p.cv_seeds.len()), progress);
+    let draw = |seed| sample_box(&ff, f, p, &dims, seed, &done);
+    let samples = draw(p.seed);
     if samples.iter().all(|s| s.refused.is_some()) {
         return Err(bad(
             file,
@@ -606,13 +626,41 @@ pub(crate) fn evaluate_calibration(
         }
     });
     let chosen = chosen.ok_or_else(|| bad(file, "no sample was evaluated".into()))?;
+    let cross_validation = (!p.cv_seeds.is_empty()).then(|| crossval::cross_validate(p, draw));
     Ok(CalibrateReport {
         dims,
         seed: p.seed,
         robustness,
         chosen,
         samples,
+        cross_validation,
     })
+}
+
+/// `p.samples` points drawn uniformly from the box by the one stream of
+/// `seed` (SplitMix64, unkeyed: one stream per run), each judged on every
+/// finding, in parallel; each finished sample ticks `done`.
+fn sample_box(
+    ff: &ProblemFile,
+    f: &FindingsProblem,
+    p: &CalibrateProblem,
+    dims: &[Dim],
+    seed: u64,
+    done: &Counter<'_>,
+) -> Vec<Sample> {
+    let mut rng = SplitMix64(seed);
+    let points: Vec<Vec<f64>> = (0..p.samples)
+        .map(|_| dims.iter().map(|d| rng.range(d.lo, d.hi)).collect())
+        .collect();
+    points
+        .into_par_iter()
+        .enumerate()
+        .map(|(index, x)| {
+            let got = evaluate_point(ff, f, &synth_params(p, dims, &x));
+            done.tick();
+            judge_sample(index, p, dims, &x, got)
+        })
+        .collect()
 }
 
 /// Runs the calibration: writes `calibrate.json`, `samples.csv`,

@@ -105,6 +105,10 @@ impl CalibrateReport {
         for cmd in &c.commands {
             let _ = writeln!(out, "  {cmd}");
         }
+        if let Some(cv) = &self.cross_validation {
+            out.push('\n');
+            out.push_str(&cv.markdown());
+        }
         out
     }
 }
