@@ -379,3 +379,99 @@ fn a_fixed_boot_seed_runs_every_fit_at_that_seed_on_the_same_truths() {
     }
     assert!(b.markdown(&fixed.methods).contains("every fit at --seed 1"));
 }
+
+/// docs/uncertainty.md's table of the bootstrap at the default seed is a
+/// recount of the shipped rows of that study (its `replicates.csv`), and
+/// the study remakes the first replicate of each skeleton: same truth,
+/// seeds and intervals.
+#[test]
+fn default_seed_bootstrap_table_is_the_shipped_replicates_and_remade_by_the_study() {
+    let shipped_rows = rows(
+        &std::fs::read_to_string(shipped(
+            "docs/figures/coverage/bootstrap_default_seed_replicates.csv",
+        ))
+        .expect("rows"),
+    );
+    assert_eq!(shipped_rows.len(), 900);
+    let doc = std::fs::read_to_string(shipped("docs/uncertainty.md")).expect("doc");
+    let at = doc
+        .find("**The bootstrap at the default seed**")
+        .expect("section");
+    let table: Vec<&str> = doc[at..]
+        .lines()
+        .skip_while(|l| !l.starts_with("| method |"))
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert_eq!(
+        table[0],
+        "| method | parameter | cownose | atlantic | generated |"
+    );
+    assert_eq!(table.len(), 2 + PARAMS.len());
+    for (line, param) in table[2..].iter().zip(PARAMS) {
+        let mut want = format!("| bootstrap | {param} |");
+        for skel in ["cownose", "atlantic", "generated"] {
+            let mine: Vec<_> = shipped_rows
+                .iter()
+                .filter(|r| r["skeleton"] == skel)
+                .collect();
+            assert!(mine
+                .iter()
+                .all(|r| r["boot_seed"] == "1" && r["method"] == "bootstrap"));
+            let n = mine.len() as f64;
+            let k = mine
+                .iter()
+                .filter(|r| r[&format!("{param}_covered")] == "1")
+                .count() as f64;
+            let c = k / n;
+            want += &format!(
+                " {:.1} +- {:.1} |",
+                100.0 * c,
+                100.0 * (c * (1.0 - c) / n).sqrt()
+            );
+        }
+        assert_eq!(*line, want);
+    }
+    let dir = temp_dir("coverage-default-seed");
+    for d in ["data", "problems"] {
+        crate::common::copy_tree(&shipped(d), &dir.join(d));
+    }
+    let path = dir.join("problems/paper/coverage_bootstrap_default_seed.toml");
+    let text = std::fs::read_to_string(&path).expect("problem");
+    std::fs::write(
+        &path,
+        text.replace("replicates = 300\n", "replicates = 1\n"),
+    )
+    .expect("problem");
+    let (code, _, stderr) = raygait(
+        &["run", "problems/paper/coverage_bootstrap_default_seed.toml"],
+        Some(&dir),
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let again = rows(
+        &std::fs::read_to_string(dir.join("out/coverage_bootstrap_default_seed/replicates.csv"))
+            .expect("rows"),
+    );
+    assert_eq!(again.len(), 3);
+    for r in &again {
+        let old = shipped_rows
+            .iter()
+            .find(|o| o["skeleton"] == r["skeleton"] && o["replicate"] == "0")
+            .expect("replicate 0");
+        for (key, value) in r {
+            if key == "ms" {
+                continue;
+            }
+            match (value.parse::<f64>(), old[key].parse::<f64>()) {
+                // faer's sums depend on the thread count: the last bits.
+                (Ok(a), Ok(b))
+                    if key.ends_with("_lo")
+                        || key.ends_with("_hi")
+                        || PARAMS.contains(&key.as_str()) =>
+                {
+                    assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{key}: {a} {b}")
+                }
+                _ => assert_eq!(value, &old[key], "{key}"),
+            }
+        }
+    }
+}
