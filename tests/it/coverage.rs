@@ -322,13 +322,27 @@ fn coverage_refuses_bad_problems_by_name() {
 
 #[test]
 fn shipped_coverage_problems_load_with_the_documented_skeletons() {
-    for (name, replicates, methods) in [("coverage", 1000, 2), ("coverage_bootstrap", 300, 3)] {
+    let default_seed = raygait::analysis::fit::FitSettings::default().seed;
+    for (name, replicates, methods, boot_seed) in [
+        ("coverage", 1000, 2, None),
+        ("coverage_bootstrap", 300, 3, None),
+        (
+            "coverage_bootstrap_default_seed",
+            300,
+            1,
+            Some(default_seed),
+        ),
+    ] {
         let path = shipped(&format!("problems/paper/{name}.toml"));
         let lp = raygait::studies::problem::load_problem(&path).expect("loads");
         let Problem::Coverage(p) = lp.problem else {
             panic!("{name}: not a coverage problem")
         };
-        assert_eq!((p.replicates, p.methods.len()), (replicates, methods));
+        assert_eq!(
+            (p.replicates, p.methods.len(), p.boot_seed, p.seed),
+            (replicates, methods, boot_seed, 2016),
+            "{name}"
+        );
         let names: Vec<&str> = p.skeletons.iter().map(|s| s.name.as_str()).collect();
         assert_eq!(names, ["cownose", "atlantic", "generated"]);
         for s in &p.skeletons[..2] {
@@ -339,5 +353,125 @@ fn shipped_coverage_problems_load_with_the_documented_skeletons() {
         let spec = p.skeletons[2].synth.as_ref().expect("generated");
         let skel = raygait::synth::skeleton::generate(&spec.params()).expect("generates");
         assert_eq!((skel.radials(), skel.max_segments()), (24, 22));
+    }
+}
+
+/// `boot_seed` fixes every fit's `--seed`, as a user's fits have it, and
+/// leaves the truths and tracks as they were drawn.
+#[test]
+fn a_fixed_boot_seed_runs_every_fit_at_that_seed_on_the_same_truths() {
+    let (file, drawn) = coverage_problem(&problem_text(2, r#""bootstrap""#, ""));
+    let (file1, fixed) = coverage_problem(&problem_text(2, r#""bootstrap""#, "boot_seed = 1"));
+    let a = evaluate_coverage(&file, &drawn, &|_, _| {})
+        .expect("runs")
+        .0;
+    let b = evaluate_coverage(&file1, &fixed, &|_, _| {})
+        .expect("runs")
+        .0;
+    assert_eq!(b.boot_seed, Some(1));
+    for (x, y) in a.replicate_fits.iter().zip(&b.replicate_fits) {
+        assert_eq!(
+            (x.truth, x.noise, x.track_seed),
+            (y.truth, y.noise, y.track_seed)
+        );
+        assert_ne!(x.boot_seed, 1);
+        assert_eq!(y.boot_seed, 1);
+    }
+    assert!(b.markdown(&fixed.methods).contains("every fit at --seed 1"));
+}
+
+/// docs/uncertainty.md's table of the bootstrap at the default seed is a
+/// recount of the shipped rows of that study (its `replicates.csv`), and
+/// the study remakes the first replicate of each skeleton: same truth,
+/// seeds and intervals.
+#[test]
+fn default_seed_bootstrap_table_is_the_shipped_replicates_and_remade_by_the_study() {
+    let shipped_rows = rows(
+        &std::fs::read_to_string(shipped(
+            "docs/figures/coverage/bootstrap_default_seed_replicates.csv",
+        ))
+        .expect("rows"),
+    );
+    assert_eq!(shipped_rows.len(), 900);
+    let doc = std::fs::read_to_string(shipped("docs/uncertainty.md")).expect("doc");
+    let at = doc
+        .find("**The bootstrap at the default seed**")
+        .expect("section");
+    let table: Vec<&str> = doc[at..]
+        .lines()
+        .skip_while(|l| !l.starts_with("| method |"))
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert_eq!(
+        table[0],
+        "| method | parameter | cownose | atlantic | generated |"
+    );
+    assert_eq!(table.len(), 2 + PARAMS.len());
+    for (line, param) in table[2..].iter().zip(PARAMS) {
+        let mut want = format!("| bootstrap | {param} |");
+        for skel in ["cownose", "atlantic", "generated"] {
+            let mine: Vec<_> = shipped_rows
+                .iter()
+                .filter(|r| r["skeleton"] == skel)
+                .collect();
+            assert!(mine
+                .iter()
+                .all(|r| r["boot_seed"] == "1" && r["method"] == "bootstrap"));
+            let n = mine.len() as f64;
+            let k = mine
+                .iter()
+                .filter(|r| r[&format!("{param}_covered")] == "1")
+                .count() as f64;
+            let c = k / n;
+            want += &format!(
+                " {:.1} +- {:.1} |",
+                100.0 * c,
+                100.0 * (c * (1.0 - c) / n).sqrt()
+            );
+        }
+        assert_eq!(*line, want);
+    }
+    let dir = temp_dir("coverage-default-seed");
+    for d in ["data", "problems"] {
+        crate::common::copy_tree(&shipped(d), &dir.join(d));
+    }
+    let path = dir.join("problems/paper/coverage_bootstrap_default_seed.toml");
+    let text = std::fs::read_to_string(&path).expect("problem");
+    std::fs::write(
+        &path,
+        text.replace("replicates = 300\n", "replicates = 1\n"),
+    )
+    .expect("problem");
+    let (code, _, stderr) = raygait(
+        &["run", "problems/paper/coverage_bootstrap_default_seed.toml"],
+        Some(&dir),
+    );
+    assert_eq!(code, 0, "{stderr}");
+    let again = rows(
+        &std::fs::read_to_string(dir.join("out/coverage_bootstrap_default_seed/replicates.csv"))
+            .expect("rows"),
+    );
+    assert_eq!(again.len(), 3);
+    for r in &again {
+        let old = shipped_rows
+            .iter()
+            .find(|o| o["skeleton"] == r["skeleton"] && o["replicate"] == "0")
+            .expect("replicate 0");
+        for (key, value) in r {
+            if key == "ms" {
+                continue;
+            }
+            match (value.parse::<f64>(), old[key].parse::<f64>()) {
+                // faer's sums depend on the thread count: the last bits.
+                (Ok(a), Ok(b))
+                    if key.ends_with("_lo")
+                        || key.ends_with("_hi")
+                        || PARAMS.contains(&key.as_str()) =>
+                {
+                    assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{key}: {a} {b}")
+                }
+                _ => assert_eq!(value, &old[key], "{key}"),
+            }
+        }
     }
 }
