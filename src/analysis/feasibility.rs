@@ -55,7 +55,7 @@
 //! [`Limits::new`]: crate::model::regions::Limits::new
 
 use crate::error::{Error, Result};
-use crate::model::gait::{Gait, N_PARAMS, PARAM_NAMES};
+use crate::model::gait::{Gait, MAX_PHASE_CYCLES, MAX_WAVE_NUMBER, N_PARAMS, PARAM_NAMES};
 use crate::model::kinematics::{evaluate, Workspace};
 use crate::model::regions::{failure_probability, Assignment, RegionSet};
 use crate::model::skeleton::Skeleton;
@@ -551,6 +551,27 @@ fn psd_factor(cov: &[Vec<f64>]) -> Result<Vec<[f64; N_PARAMS]>> {
                 )));
             }
         }
+    }
+    let right = std::f64::consts::FRAC_PI_2;
+    let widest = [
+        right,
+        MAX_WAVE_NUMBER,
+        MAX_WAVE_NUMBER,
+        right,
+        MAX_PHASE_CYCLES,
+    ];
+    if let Some(i) = (0..N_PARAMS).find(|&i| m[(i, i)].sqrt() > widest[i]) {
+        let (deg, unit) = if i == 0 || i == 3 {
+            (1f64.to_degrees(), " deg")
+        } else {
+            (1.0, "")
+        };
+        return Err(bad(format!(
+            "the standard deviation of {name} is {:e}{unit}, wider than the model's whole domain (|{name}| <= {}{unit}): its draws would leave the model",
+            m[(i, i)].sqrt() * deg,
+            widest[i] * deg,
+            name = PARAM_NAMES[i],
+        )));
     }
     if scale == 0.0 {
         return Ok(Vec::new());

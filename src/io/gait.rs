@@ -25,6 +25,22 @@ pub struct GaitFile {
     /// cycles inside, when the file has `gait_covariance` (as `fit --json`
     /// writes it); `None` means the gait is exact.
     pub covariance: Option<Vec<Vec<f64>>>,
+    /// Warnings of reading it, as `warning: ...` lines: a fit whose
+    /// `status` is not `converged`.
+    pub warnings: Vec<String>,
+}
+
+impl GaitFile {
+    /// An exact gait (no covariance, no warnings), checked against the
+    /// model's domain.
+    pub fn exact(gait: GaitDeg) -> Result<GaitFile> {
+        gait.validate()?;
+        Ok(GaitFile {
+            gait,
+            covariance: None,
+            warnings: Vec::new(),
+        })
+    }
 }
 
 /// The two spellings of each gait input, the file's own first.
@@ -95,19 +111,38 @@ pub fn parse_gait(text: &str, path: &Path) -> Result<GaitFile> {
             None => return Err(fault(format!("gait key `{name}` is missing"))),
         };
     }
+    let gait = GaitDeg {
+        theta_max_deg: v[0],
+        nc: v[1],
+        ns: v[2],
+        delta_deg: v[3],
+        phase: v[4],
+    };
+    gait.validate().map_err(|e| match e {
+        Error::Setting { item, reason } => fault(format!("gait key `{item}` is {reason}")),
+        e => e,
+    })?;
     let covariance = match doc.get("gait_covariance").filter(|m| !m.is_null()) {
         Some(m) => Some(covariance(m, path)?),
         None => None,
     };
     Ok(GaitFile {
-        gait: GaitDeg {
-            theta_max_deg: v[0],
-            nc: v[1],
-            ns: v[2],
-            delta_deg: v[3],
-            phase: v[4],
-        },
+        gait,
         covariance,
+        warnings: status_warning(obj, path).into_iter().collect(),
+    })
+}
+
+/// The warning of a fit that did not converge: its `status` (beside the
+/// gait keys, where `fit --json` prints it) is other than `converged`.
+fn status_warning(obj: &Value, path: &Path) -> Option<String> {
+    let status = obj.get("status")?;
+    (status.as_str() != Some("converged")).then(|| {
+        format!(
+            "warning: {}: the fit's status is `{}`, not `converged`: its gait and covariance may not describe the track",
+            path.display(),
+            crate::error::clip(status.as_str().map_or(&status.to_string(), |s| s))
+        )
     })
 }
 
@@ -119,24 +154,48 @@ fn number(v: &Value) -> Option<f64> {
     v.as_f64().filter(|x| x.is_finite())
 }
 
-/// The `gait_covariance` object, 5 x 5 and finite, in radians inside.
+/// The `gait_covariance` object, 5 x 5 and finite, its rows and columns
+/// in the order its `names` give (each gait input once, in either
+/// spelling), in the order of [`KEYS`] and radians inside.
 fn covariance(m: &Value, path: &Path) -> Result<Vec<Vec<f64>>> {
-    let shape = || {
+    let fault = |reason: String| {
         Error::input(
             path,
             None,
-            InputError::other(
-                Some("gait_covariance".into()),
-                "must be {\"names\": [5 names], \"matrix\": [5 rows of 5 finite numbers]} (theta_max_deg, nc, ns, delta_deg, phase)",
-            ),
+            InputError::other(Some("gait_covariance".into()), reason),
         )
+    };
+    let shape = || {
+        fault("must be {\"names\": [5 names], \"matrix\": [5 rows of 5 finite numbers]} (theta_max_deg, nc, ns, delta_deg, phase)".into())
     };
     let cov: GaitCovariance = serde_json::from_value(m.clone()).map_err(|_| shape())?;
     let square = cov.matrix.len() == 5 && cov.matrix.iter().all(|row| row.len() == 5);
     if !square || cov.matrix.iter().flatten().any(|x| !x.is_finite()) {
         return Err(shape());
     }
-    Ok(cov.internal())
+    let slot = |name: &str| {
+        KEYS.iter()
+            .position(|(a, b)| *a == name || *b == Some(name))
+    };
+    let slots: Vec<usize> = cov.names.iter().filter_map(|n| slot(n)).collect();
+    let each_once = slots.len() == KEYS.len() && (0..KEYS.len()).all(|k| slots.contains(&k));
+    if cov.names.len() != KEYS.len() || !each_once {
+        return Err(fault(format!(
+            "`names` is [{}]: it must name theta_max_deg, nc, ns, delta_deg and phase once each, in the order of the matrix's rows",
+            crate::error::clip(&cov.names.join(", "))
+        )));
+    }
+    let mut matrix = vec![vec![0.0; 5]; 5];
+    for (a, sa) in slots.iter().enumerate() {
+        for (b, sb) in slots.iter().enumerate() {
+            matrix[*sa][*sb] = cov.matrix[a][b];
+        }
+    }
+    let ordered = GaitCovariance {
+        names: KEYS.iter().map(|(a, _)| a.to_string()).collect(),
+        matrix,
+    };
+    Ok(ordered.internal())
 }
 
 /// The file's object: JSON when it starts with `{`, else TOML (which

@@ -70,11 +70,16 @@ impl Gait {
             }
         }
         let right = std::f64::consts::FRAC_PI_2;
-        if self.theta_max.abs() > right || self.delta.abs() > right {
-            return Err(Error::setting(
-                "theta_max/delta",
-                "per-joint angles beyond 90 degrees are outside the model",
-            ));
+        for (name, v) in [("theta_max", self.theta_max), ("delta", self.delta)] {
+            if v.abs() > right {
+                return Err(Error::setting(
+                    name,
+                    format!(
+                        "{} deg: per-joint angles beyond 90 degrees are outside the model",
+                        shown_degrees(v)
+                    ),
+                ));
+            }
         }
         for (name, v) in [("nc", self.nc), ("ns", self.ns)] {
             if v.abs() > MAX_WAVE_NUMBER {
@@ -125,6 +130,17 @@ impl Gait {
     }
 }
 
+/// Angle `rad` in degrees for a message: to 1e-9 deg (the digits of the
+/// round trip through radians dropped), in exponent form when huge.
+fn shown_degrees(rad: f64) -> String {
+    let deg = rad.to_degrees();
+    if deg.abs() < 1e6 {
+        format!("{}", (deg * 1e9).round() / 1e9)
+    } else {
+        format!("{deg:e}")
+    }
+}
+
 /// Largest |Nc| and |Ns| the model accepts.
 pub const MAX_WAVE_NUMBER: f64 = 1000.0;
 
@@ -155,6 +171,14 @@ pub struct GaitDeg {
     /// Phase offset (cycles).
     #[serde(default)]
     pub phase: f64,
+}
+
+impl GaitDeg {
+    /// Refuses a gait outside the model's domain ([`Gait::validate`]): the
+    /// one check of a gait given in degrees, by a file, a table or flags.
+    pub fn validate(&self) -> Result<()> {
+        Gait::from(*self).validate()
+    }
 }
 
 impl From<GaitDeg> for Gait {

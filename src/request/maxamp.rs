@@ -244,10 +244,7 @@ impl MaxampRequest {
         }
         match &self.gait {
             Some(GaitRef::File(p)) => crate::io::gait::read_gait(&at.input("gait", p)?).map(Some),
-            Some(GaitRef::Inline(g)) => Ok(Some(GaitFile {
-                gait: *g,
-                covariance: None,
-            })),
+            Some(GaitRef::Inline(g)) => GaitFile::exact(*g).map(Some),
             None => Ok(None),
         }
     }
@@ -379,6 +376,7 @@ impl Request for MaxampRequest {
         let limits = self.limits.limits(&skel, &set)?;
         let model = Model::new(&skel, &limits, Target::parse(&self.target)?)?;
         let given = self.given(at)?;
+        notes.extend(given.iter().flat_map(|g| g.warnings.iter().cloned()));
         let space = self.space_spec(given.as_ref().map(|g| &g.gait))?.space()?;
         let settings = MaxAmpSettings {
             steps: self.steps,

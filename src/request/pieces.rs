@@ -212,18 +212,23 @@ impl GaitSpec {
                 ))
             }
         }
-        let names = ["theta_max", "nc", "ns", "delta", "phase"];
-        let values = match &self.gait {
-            Some(GaitRef::Inline(g)) => [g.theta_max_deg, g.nc, g.ns, g.delta_deg, g.phase],
-            _ => {
-                let [t, nc, ns, d] = self.flags().map(|v| v.unwrap_or(0.0));
-                [t, nc, ns, d, self.phase.unwrap_or(0.0)]
-            }
-        };
-        names
-            .iter()
-            .zip(values)
-            .try_for_each(|(name, v)| finite(name, v))
+        match &self.gait {
+            Some(GaitRef::Inline(g)) => g.validate(),
+            Some(GaitRef::File(_)) => Ok(()),
+            None => self.from_flags().validate(),
+        }
+    }
+
+    /// The gait of the four flags and `phase` (absent ones 0).
+    fn from_flags(&self) -> GaitDeg {
+        let [theta_max_deg, nc, ns, delta_deg] = self.flags().map(|v| v.unwrap_or(0.0));
+        GaitDeg {
+            theta_max_deg,
+            nc,
+            ns,
+            delta_deg,
+            phase: self.phase.unwrap_or(0.0),
+        }
     }
 
     /// The gait, and its covariance when a gait file carries one (the
@@ -234,23 +239,10 @@ impl GaitSpec {
         }
         match &self.gait {
             Some(GaitRef::File(p)) => read_gait(&at.input("gait", p)?),
-            Some(GaitRef::Inline(g)) => Ok(GaitFile {
-                gait: *g,
-                covariance: None,
-            }),
+            Some(GaitRef::Inline(g)) => GaitFile::exact(*g),
             None => {
                 self.validate()?;
-                let [t, nc, ns, d] = self.flags().map(|v| v.unwrap_or(0.0));
-                Ok(GaitFile {
-                    gait: GaitDeg {
-                        theta_max_deg: t,
-                        nc,
-                        ns,
-                        delta_deg: d,
-                        phase: self.phase.unwrap_or(0.0),
-                    },
-                    covariance: None,
-                })
+                GaitFile::exact(self.from_flags())
             }
         }
     }

@@ -233,15 +233,13 @@ impl EnvelopeRequest {
         self.flow_table.or_else(|| self.flow.flow())
     }
 
-    fn given(&self, at: &Place) -> Result<Option<GaitDeg>> {
+    fn given(&self, at: &Place) -> Result<Option<GaitFile>> {
         if let Some(g) = at.gait() {
-            return Ok(Some(g.gait));
+            return Ok(Some(g.clone()));
         }
         match &self.gait {
-            Some(GaitRef::File(p)) => {
-                crate::io::gait::read_gait(&at.input("gait", p)?).map(|g: GaitFile| Some(g.gait))
-            }
-            Some(GaitRef::Inline(g)) => Ok(Some(*g)),
+            Some(GaitRef::File(p)) => crate::io::gait::read_gait(&at.input("gait", p)?).map(Some),
+            Some(GaitRef::Inline(g)) => GaitFile::exact(*g).map(Some),
             None => Ok(None),
         }
     }
@@ -296,7 +294,7 @@ impl EnvelopeRequest {
     /// the ones in memory), with the report lines of reading them. Every
     /// setting is checked.
     pub fn study(&self, at: &Place) -> Result<(Study, Vec<String>)> {
-        let (skel, notes) = at.skeleton(&self.fin)?;
+        let (skel, mut notes) = at.skeleton(&self.fin)?;
         let set = at.required_regions(&self.limits)?;
         let checksums = match at.checksums() {
             Some(sums) => sums,
@@ -309,7 +307,8 @@ impl EnvelopeRequest {
             }
         };
         let given = self.given(at)?;
-        let setup = self.setup(given.as_ref())?;
+        let setup = self.setup(given.as_ref().map(|g| &g.gait))?;
+        notes.extend(given.into_iter().flat_map(|g| g.warnings));
         let study = Study::from_loaded(&setup, skel, Vec::new(), set, checksums)?;
         Ok((study, notes))
     }

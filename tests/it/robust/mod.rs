@@ -6,6 +6,7 @@
 mod cells;
 mod cli_props;
 mod fit_period;
+mod gait_files;
 mod inputs;
 mod limits;
 mod messages;
