@@ -42,6 +42,26 @@ pub const MAX_COORDINATE_MM: f64 = 1e6;
 /// available memory (whichever is smaller).
 pub const MAX_JOB_BYTES: u64 = 16 << 30;
 
+// Issue 29, items 5-7, 9, 12, 13 (branch `hostile`): the bounds of
+// problem-file and gait-file values. Kept as one block for easy merges.
+
+/// Fewest bootstrap replicates of a bootstrap fit (`fit --boot`, coverage
+/// `boot =`): fewer cannot place the 2.5% and 97.5% percentiles.
+pub(crate) const MIN_BOOT: usize = 20;
+/// Largest noise SD of a coverage study's tracks (`noise = [lo, hi]`), as
+/// a fraction of the clean peak-to-peak displacement: at 10 the track is
+/// noise alone, and far above it the noise overflows.
+pub(crate) const MAX_NOISE_FRACTION: f64 = 10.0;
+/// Largest peak-to-peak amplitude (mm) of any point of a skeleton the
+/// reader accepts: twice the longest chain of [`MAX_JOINTS`] segments,
+/// each at most the diagonal 2*sqrt(3)*[`MAX_COORDINATE_MM`] of the
+/// coordinate box (about 6.9e11 mm). A saved envelope cell above it was
+/// not computed, whatever its skeleton.
+pub const MAX_AMPLITUDE_MM: f64 =
+    2.0 * MAX_JOINTS as f64 * 3.464_101_615_137_754_6 * MAX_COORDINATE_MM;
+
+// End of the issue 29 (hostile) block.
+
 /// Refuses count `n` of `item` (named as the user gave it, e.g. `--steps`)
 /// above `max`.
 pub(crate) fn check_count(item: &str, n: usize, max: usize) -> Result<()> {

@@ -352,6 +352,7 @@ pub fn evaluate_findings_on(
     p: &FindingsProblem,
     replaced: &BTreeMap<String, Skeleton>,
 ) -> Result<FindingsReport> {
+    check_findings(file, p)?;
     let specimens = load_specimens(file, p, replaced)?;
     let get = |name: &str| {
         specimens
@@ -383,6 +384,34 @@ pub fn evaluate_findings_on(
         out.push(judge(file, f, measured)?);
     }
     Ok(FindingsReport { findings: out })
+}
+
+/// Refuses, before any work, a finding id given twice and a criterion
+/// whose value is not a finite number (no measurement could meet it).
+fn check_findings(file: &ProblemFile, p: &FindingsProblem) -> Result<()> {
+    for (i, f) in p.findings.iter().enumerate() {
+        if p.findings[..i].iter().any(|o| o.id == f.id) {
+            return Err(bad(
+                file,
+                format!(
+                    "finding id `{}` is given twice: each finding needs its own id",
+                    crate::error::clip(&f.id)
+                ),
+            ));
+        }
+        if let Some(c) = f.criterion.iter().find(|c| !c.value.is_finite()) {
+            return Err(bad(
+                file,
+                format!(
+                    "finding `{}`: the criterion on `{}` has value {}, not a finite number",
+                    crate::error::clip(&f.id),
+                    crate::error::clip(&c.quantity),
+                    c.value
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `f` judged on `measured`: refused when its criterion is empty or names

@@ -305,6 +305,24 @@ fn coverage_refuses_bad_problems_by_name() {
             "noise",
         ),
         (problem_text(2, r#""walds""#, ""), "walds"),
+        // Issue 29, item 7: what `fit` refuses, and studies whose every
+        // fit fails, are refused rather than run to an empty table.
+        (
+            problem_text(2, r#""bootstrap""#, "").replace("boot = 20", "boot = 19"),
+            "`boot` = 19",
+        ),
+        (
+            problem_text(2, r#""wald""#, "noise = [0.0, 1e308]"),
+            "`noise` = [0.0, 1e308]",
+        ),
+        (
+            problem_text(2, r#""wald""#, "frames = 2"),
+            "every wald fit on [[skeleton]] `cownose` failed",
+        ),
+        (
+            problem_text(2, r#""wald""#, "cycles = 1.2"),
+            "every wald fit on [[skeleton]] `cownose` failed",
+        ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
         let p = dir.join(format!("bad{i}.toml"));

@@ -135,6 +135,43 @@ criterion = [{ quantity = "exceed_area_fraction", op = "at_most", value = 0.1 }]
 }
 
 #[test]
+fn a_criterion_value_that_is_not_finite_and_a_repeated_id_are_refused() {
+    let dir = temp_dir("findings-hostile");
+    hand_made(&dir);
+    let finding = |id: &str, value: &str| {
+        format!(
+            "[[finding]]\nid = \"{id}\"\npaper = \"-\"\nmeasure = {{ of = \"up_down\", specimen = \"sheet\" }}\ncriterion = [{{ quantity = \"down_over_up\", op = \"at_most\", value = {value} }}]\n\n"
+        )
+    };
+    let cases = [
+        (
+            finding("a", "nan"),
+            "criterion on `down_over_up` has value NaN",
+        ),
+        (finding("a", "-inf"), "has value -inf"),
+        (
+            finding("a", "1") + &finding("a", "2"),
+            "finding id `a` is given twice",
+        ),
+    ];
+    for (i, (findings, want)) in cases.iter().enumerate() {
+        let problem = dir.join(format!("bad{i}.toml"));
+        std::fs::write(&problem, hand_problem(findings)).expect("problem");
+        let (code, stdout, stderr) = raygait(&["run", problem.to_str().expect("path")], None);
+        assert_eq!(code, 1, "case {i}: {stdout}{stderr}");
+        assert!(
+            stderr.contains(want) && stderr.contains(&format!("bad{i}.toml")),
+            "case {i}: {stderr}"
+        );
+    }
+    // The same finding once, with a finite value, runs.
+    let problem = dir.join("good.toml");
+    std::fs::write(&problem, hand_problem(&finding("a", "1"))).expect("problem");
+    let (code, _, stderr) = raygait(&["run", problem.to_str().expect("path")], None);
+    assert_eq!(code, 0, "{stderr}");
+}
+
+#[test]
 fn run_json_is_refused_for_a_kind_without_a_json_report() {
     let (code, stdout, stderr) = raygait(&["run", "problems/paper/swap.toml", "--json"], None);
     assert_eq!(code, 1, "{stdout}");

@@ -5,12 +5,9 @@
 
 use super::{screen, CiMethod, Constraint, FitSettings, MIN_CYCLES, NX, UNKNOWN_NAMES};
 use crate::error::{Error, Result};
+use crate::model::limits::MIN_BOOT;
 use crate::model::skeleton::Skeleton;
 use crate::model::track::Track;
-
-/// Fewest bootstrap replicates: the 2.5% percentile then lies between
-/// the lowest two refits.
-const MIN_BOOT: usize = 20;
 
 /// The gait inputs' bounds are those of every study
 /// ([`crate::analysis::space::DEFAULT_BOUNDS`]); the phase is free.

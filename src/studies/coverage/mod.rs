@@ -33,6 +33,7 @@ use crate::analysis::fit::{fit_track, CiMethod, FitSettings, FitStatus, NX, UNKN
 use crate::error::{Error, InputError, Result};
 use crate::io::OutputSet;
 use crate::model::gait::Gait;
+use crate::model::limits::{MAX_NOISE_FRACTION, MIN_BOOT};
 use crate::model::skeleton::Skeleton;
 use crate::request::{Report, Unknown};
 use crate::solvers::progress::{Counter, OnProgress};
@@ -338,6 +339,24 @@ fn check(file: &ProblemFile, p: &CoverageProblem) -> Result<()> {
     if p.skeletons.is_empty() {
         return Err(bad(file, "no [[skeleton]] is named".into()));
     }
+    if p.methods.contains(&CiMethod::Bootstrap) && p.boot < MIN_BOOT {
+        return Err(bad(
+            file,
+            format!(
+                "`boot` = {}: too few bootstrap replicates for 95% percentiles, give at least {MIN_BOOT} (as `fit --boot`)",
+                p.boot
+            ),
+        ));
+    }
+    if p.noise[1] > MAX_NOISE_FRACTION {
+        return Err(bad(
+            file,
+            format!(
+                "`noise` = [{:?}, {:?}]: above {MAX_NOISE_FRACTION} (noise SD as a fraction of the clean peak-to-peak displacement), the track is noise alone",
+                p.noise[0], p.noise[1]
+            ),
+        ));
+    }
     let ranges = [
         ("noise", p.noise, 0.0),
         ("gaits.theta_max_deg", p.gaits.theta_max_deg, 0.0),
@@ -582,6 +601,7 @@ pub fn evaluate_coverage(
         })
         .collect::<std::result::Result<Vec<Replicate>, String>>()
         .map_err(|why| bad(file, why))?;
+    every_method_fits(file, p, &reps)?;
     let (coverage, cost) = tally(&skels, p, &reps);
     let calibrated = p
         .methods
@@ -605,6 +625,31 @@ pub fn evaluate_coverage(
         replicate_fits: reps,
     };
     Ok((report, lines))
+}
+
+/// Refuses a study in which every fit of one method on one skeleton
+/// failed (too few frames, too few cycles to fit the period): its table
+/// would be empty, so the first fit's error is the answer.
+fn every_method_fits(file: &ProblemFile, p: &CoverageProblem, reps: &[Replicate]) -> Result<()> {
+    for s in &p.skeletons {
+        let mine: Vec<&Replicate> = reps.iter().filter(|r| r.skeleton == s.name).collect();
+        for (m, method) in p.methods.iter().enumerate() {
+            let mut errors = mine.iter().map(|r| r.fits[m].error.as_deref());
+            if let Some(Some(first)) = errors.clone().next() {
+                if errors.all(|e| e.is_some()) {
+                    return Err(bad(
+                        file,
+                        format!(
+                            "every {} fit on [[skeleton]] `{}` failed, the first with: {first}",
+                            method.name(),
+                            s.name
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The coverage of every (skeleton, method, free parameter) and the cost
