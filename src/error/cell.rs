@@ -37,6 +37,17 @@ pub enum CellFault {
         /// Upper bound (deg).
         hi: f64,
     },
+    /// The amplitude at theta_max above the cell's largest amplitude over
+    /// [lower bound, theta_max], or an amplitude no skeleton could make
+    /// ([`crate::model::limits::MAX_AMPLITUDE_MM`]).
+    Amplitude {
+        /// The key.
+        key: String,
+        /// The value (mm).
+        value: f64,
+        /// The most it may be (mm).
+        most: f64,
+    },
     /// The limit does not go with the status (`strain` and `bound` with
     /// `solved`, `infeasible` with `infeasible`, none otherwise).
     LimitVsStatus {
@@ -92,6 +103,10 @@ impl fmt::Display for CellFault {
             CellFault::OutOfBounds { key, value, lo, hi } => {
                 write!(f, "`{key}` = {value} deg is outside [{lo}, {hi}] deg")
             }
+            CellFault::Amplitude { key, value, most } => write!(
+                f,
+                "`{key}` = {value:?} mm is above {most:?} mm, the most it can be (the largest amplitude of the cell, or of any skeleton)"
+            ),
             CellFault::LimitVsStatus { limit, status } => write!(
                 f,
                 "limit `{limit}` does not go with status `{status}` (strain or bound go with solved, infeasible with infeasible, none with the others)"

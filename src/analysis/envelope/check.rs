@@ -6,6 +6,7 @@
 use super::{Cell, CellLimit, EnvelopeConfig, Study};
 use crate::analysis::maxamp::Status;
 use crate::error::CellFault;
+use crate::model::limits::MAX_AMPLITUDE_MM;
 
 fn limit_name(limit: Option<CellLimit>) -> String {
     match limit {
@@ -62,6 +63,7 @@ impl Cell {
             }
         }
         self.check_thetas(c)?;
+        self.check_amplitudes()?;
         let limit_fits = match self.status {
             Status::Solved => matches!(self.limit, Some(CellLimit::Strain | CellLimit::Bound)),
             Status::Infeasible => self.limit == Some(CellLimit::Infeasible),
@@ -116,6 +118,23 @@ impl Cell {
             top,
         )?;
         within("theta_at_best_deg", self.theta_at_best_deg, lo, top)
+    }
+
+    /// Each amplitude within what a skeleton can make, and the one at
+    /// theta_max at most the largest over [lower bound, theta_max] (to the
+    /// rounding of one evaluation).
+    fn check_amplitudes(&self) -> Result<(), CellFault> {
+        let at = |key: &str, value: Option<f64>, most: f64| match value {
+            Some(value) if value > most => Err(CellFault::Amplitude {
+                key: key.to_string(),
+                value,
+                most,
+            }),
+            _ => Ok(()),
+        };
+        at("max_amplitude_mm", self.max_amplitude_mm, MAX_AMPLITUDE_MM)?;
+        let largest = self.max_amplitude_mm.unwrap_or(MAX_AMPLITUDE_MM);
+        at("amplitude_mm", self.amplitude_mm, largest * (1.0 + 1e-9))
     }
 
     /// A best value of a hydro objective: only in an envelope of one, only

@@ -262,3 +262,46 @@ fn an_envelope_cell_that_cannot_be_right_is_refused_with_its_place() {
         assert!(err.contains(says), "{err}");
     }
 }
+
+/// Issue 29, item 9: a forged amplitude in envelope.json (one no skeleton
+/// could make, or above the cell's own largest amplitude) is refused with
+/// its place, by the reader every command uses.
+#[test]
+fn a_forged_amplitude_in_an_envelope_file_is_refused_with_its_cell() {
+    let dir = temp_dir("cells-forged-amplitude");
+    let text =
+        std::fs::read_to_string(shipped("tests/data/envelope_v1/envelope.json")).expect("shipped");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let shipped_max = v["cells"][2]["max_amplitude_mm"].as_f64().expect("max");
+    let cases: [(&str, f64, f64, &str); 3] = [
+        ("huge", 1e300, 1e300, "`max_amplitude_mm` = 1e300 mm"),
+        ("above", shipped_max * 1.01, shipped_max, "`amplitude_mm`"),
+        ("at", shipped_max, shipped_max, ""),
+    ];
+    for (name, amp, max, says) in cases {
+        let mut forged = v.clone();
+        forged["cells"][2]["amplitude_mm"] = amp.into();
+        forged["cells"][2]["max_amplitude_mm"] = max.into();
+        let p = dir.join(format!("{name}.json"));
+        std::fs::write(&p, forged.to_string()).expect("write");
+        let read = Envelope::read(&p);
+        if says.is_empty() {
+            read.expect("an amplitude equal to the largest is what the writer makes");
+            continue;
+        }
+        let e = read.expect_err("forged");
+        let msg = e.to_string();
+        assert!(
+            matches!(
+                e.input_error(),
+                Some(InputError::BadCell { index: Some(2), .. })
+            ),
+            "{e:?}"
+        );
+        assert!(msg.contains(says), "{msg}");
+        let f = p.display().to_string();
+        let (code, out, err) = raygait(&["envelope", "query", &f, "--nc", "0", "--ns", "0"], None);
+        assert_eq!((code, out.as_str()), (1, ""), "{err}");
+        assert!(err.contains(&f) && err.contains(says), "{err}");
+    }
+}
