@@ -215,12 +215,12 @@ impl GaitSpec {
         match &self.gait {
             Some(GaitRef::Inline(g)) => g.validate(),
             Some(GaitRef::File(_)) => Ok(()),
-            None => self.from_flags().validate(),
+            None => self.flags_gait().validate(),
         }
     }
 
     /// The gait of the four flags and `phase` (absent ones 0).
-    fn from_flags(&self) -> GaitDeg {
+    fn flags_gait(&self) -> GaitDeg {
         let [theta_max_deg, nc, ns, delta_deg] = self.flags().map(|v| v.unwrap_or(0.0));
         GaitDeg {
             theta_max_deg,
@@ -242,7 +242,7 @@ impl GaitSpec {
             Some(GaitRef::Inline(g)) => GaitFile::exact(*g),
             None => {
                 self.validate()?;
-                GaitFile::exact(self.from_flags())
+                GaitFile::exact(self.flags_gait())
             }
         }
     }
