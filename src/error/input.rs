@@ -617,6 +617,21 @@ pub enum InputError {
 }
 
 impl InputError {
+    /// The fault of key `item` naming `target`, which is not a readable
+    /// file: a folder is said to be one, anything else missing.
+    pub fn missing_file(item: &str, target: &std::path::Path) -> Self {
+        let reason = if target.is_dir() {
+            "is a folder, not a file"
+        } else {
+            "no such file"
+        };
+        InputError::MissingFile {
+            item: item.into(),
+            target: target.display().to_string(),
+            reason: reason.into(),
+        }
+    }
+
     /// A TOML fault from the parser's `message`; the key is taken from the
     /// message where serde names one (`missing field `k``, `duplicate key
     /// `k``, `duplicate field `k``).

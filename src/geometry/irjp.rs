@@ -291,6 +291,15 @@ pub fn slide_many(
             ));
         }
         let n = skel.segments(r);
+        if n < 2 {
+            return Err(Error::setting(
+                "slide",
+                format!(
+                    "radial {r} has {n} segment{}: no joint of it can move (joint 0 is the root, joint {n} the margin)",
+                    if n == 1 { "" } else { "s" }
+                ),
+            ));
+        }
         if j == 0 || j >= n {
             return Err(Error::setting(
                 "slide",

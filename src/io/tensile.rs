@@ -515,11 +515,7 @@ pub(crate) fn read_sidecar(path: &Path) -> Result<BTreeMap<PathBuf, Descriptors>
             return Err(Error::input(
                 path,
                 Some(line),
-                InputError::MissingFile {
-                    item: "file".into(),
-                    target: target.display().to_string(),
-                    reason: "no such file".into(),
-                },
+                InputError::missing_file("file", &target),
             ));
         }
         let id = identity(&target);

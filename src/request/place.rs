@@ -138,7 +138,15 @@ impl Place {
     /// is refused here, naming the problem and the key; on the command line
     /// the reader names the file itself.
     pub fn input(&self, item: &str, p: &Path) -> Result<PathBuf> {
-        self.named(item, p, Path::is_file, "no such file")
+        let full = self.resolve(p);
+        match &self.file {
+            Some(problem) if !full.is_file() => Err(Error::input(
+                problem,
+                None,
+                InputError::missing_file(item, &full),
+            )),
+            _ => Ok(full),
+        }
     }
 
     /// An input file or folder named by key `item`, refused as

@@ -41,11 +41,7 @@ impl ProblemFile {
             return Err(Error::input(
                 &self.path,
                 None,
-                InputError::MissingFile {
-                    item: item.into(),
-                    target: full.display().to_string(),
-                    reason: "no such file".into(),
-                },
+                InputError::missing_file(item, &full),
             ));
         }
         Ok(full)
@@ -65,11 +61,7 @@ impl ProblemFile {
             return Err(Error::input(
                 &self.path,
                 None,
-                InputError::MissingFile {
-                    item: item.into(),
-                    target: full.display().to_string(),
-                    reason: "no such file".into(),
-                },
+                InputError::missing_file(item, &full),
             ));
         }
         let opts = SkeletonOptions {

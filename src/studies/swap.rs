@@ -242,11 +242,7 @@ pub(crate) fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>>
             return Err(Error::input(
                 &lp.path,
                 None,
-                InputError::MissingFile {
-                    item: "regions".into(),
-                    target: set_path.display().to_string(),
-                    reason: "no such file".into(),
-                },
+                InputError::missing_file("regions", &set_path),
             ));
         }
         let set = RegionSet::read(&set_path)?;

@@ -21,7 +21,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Duration;
 
-const HOSTILE: [&str; 11] = [
+pub(super) const HOSTILE: [&str; 11] = [
     "NaN",
     "inf",
     "-inf",
@@ -39,7 +39,7 @@ const HOSTILE: [&str; 11] = [
 /// test finds (`skeleton synth --irjp-gamma -1` never ended): a safety net
 /// that turns a hang into a failure instead of a stuck suite, not a bound
 /// on speed (the base lines end within seconds).
-const HANG: Duration = Duration::from_secs(300);
+pub(super) const HANG: Duration = Duration::from_secs(300);
 
 const GAIT: [&str; 8] = [
     "--theta-max",
@@ -186,7 +186,7 @@ fn probe_dir() -> &'static Path {
 
 /// Runs `cmd` to its end with its output captured, or kills it after
 /// [`HANG`] and returns None.
-fn run_or_hang(cmd: &mut Command) -> Option<Output> {
+pub(super) fn run_or_hang(cmd: &mut Command) -> Option<Output> {
     let mut child = cmd
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -292,7 +292,7 @@ fn numeric_flags(path: &[String]) -> Vec<String> {
 }
 
 /// A word of output that is a NaN or an infinity.
-fn non_finite_word(text: &str) -> Option<String> {
+pub(super) fn non_finite_word(text: &str) -> Option<String> {
     text.split(|c: char| !(c.is_alphanumeric() || c == '.'))
         .find(|w| matches!(w.to_ascii_lowercase().as_str(), "nan" | "inf" | "infinity"))
         .map(String::from)

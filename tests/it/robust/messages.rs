@@ -317,3 +317,57 @@ fn a_byte_order_mark_is_accepted_in_a_deeplabcut_csv() {
     assert_eq!(body(&plain), body(&bom), "the same track read");
     assert!(bom.contains("6 stations, 60 frames"), "{bom}");
 }
+
+/// Issue 29, item 12: a folder named where a problem needs a file is said
+/// to be a folder, not reported missing.
+#[test]
+fn a_folder_named_as_a_problem_file_input_is_called_a_folder() {
+    let dir = temp_dir("messages-folder-input");
+    std::fs::create_dir_all(dir.join("skel.csv")).expect("folder");
+    let p = dir.join("p.toml");
+    std::fs::write(
+        &p,
+        "kind = \"simulate\"\nskeleton = \"skel.csv\"\n\n[gait]\ntheta_max_deg = 1\nnc = 0\nns = 0\ndelta_deg = 0\n",
+    )
+    .expect("problem");
+    let (code, _, err) = raygait(&["run", p.to_str().expect("path")], None);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("p.toml")
+            && err.contains("skel.csv")
+            && err.contains("is a folder, not a file"),
+        "{err}"
+    );
+    assert!(!err.contains("no such file"), "{err}");
+}
+
+/// Issue 29, item 12: `irjp --slide` on a radial of one segment says it
+/// has no joint that can move, not `only joints 1..0 move`.
+#[test]
+fn a_slide_on_a_radial_with_no_movable_joint_says_so() {
+    let dir = temp_dir("messages-slide-one-segment");
+    let sk = dir.join("two.csv");
+    std::fs::write(
+        &sk,
+        "radial,joint,x,y,z\n1,0,0,0,0\n1,1,100,0,0\n2,0,0,10,0\n2,1,100,10,0\n",
+    )
+    .expect("skeleton");
+    let out = dir.join("i.csv");
+    let args = [
+        "irjp",
+        "--skeleton",
+        sk.to_str().expect("path"),
+        "--slide",
+        "1:1:0.5",
+        "--out-file",
+        out.to_str().expect("path"),
+    ];
+    let (code, _, err) = raygait(&args, None);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("radial 1 has 1 segment: no joint of it can move"),
+        "{err}"
+    );
+    assert!(!err.contains("1..0"), "{err}");
+    assert!(!out.exists());
+}

@@ -5,6 +5,7 @@
 
 mod cells;
 mod cli_props;
+mod file_props;
 mod fit_period;
 mod gait_files;
 mod inputs;
