@@ -79,7 +79,7 @@ pub const TRACK_CYCLES: [f64; 2] = [1e-2, 1e4];
 /// Noise SD of a synthetic track, as a fraction of the clean
 /// peak-to-peak displacement, `[min, max]`: ten times the signal is
 /// already pure noise.
-pub const TRACK_NOISE: [f64; 2] = [0.0, 10.0];
+pub const TRACK_NOISE: [f64; 2] = [0.0, MAX_NOISE_FRACTION];
 /// Image scale of a synthetic DeepLabCut track (px per mm), `[min, max]`.
 pub const TRACK_PX_PER_MM: [f64; 2] = [1e-2, 1e4];
 /// |image y| of the rest plane of a synthetic DeepLabCut track (px).
@@ -105,6 +105,26 @@ pub(crate) fn range_reason(v: f64, [lo, hi]: [f64; 2], unit: &str) -> String {
 }
 
 // End of the issue 29 block.
+
+// Issue 29, items 5-7, 9, 12, 13 (branch `hostile`): the bounds of
+// problem-file and gait-file values. Kept as one block for easy merges.
+
+/// Fewest bootstrap replicates of a bootstrap fit (`fit --boot`, coverage
+/// `boot =`): fewer cannot place the 2.5% and 97.5% percentiles.
+pub(crate) const MIN_BOOT: usize = 20;
+/// Largest noise SD of a coverage study's tracks (`noise = [lo, hi]`), as
+/// a fraction of the clean peak-to-peak displacement: at 10 the track is
+/// noise alone, and far above it the noise overflows.
+pub(crate) const MAX_NOISE_FRACTION: f64 = 10.0;
+/// Largest peak-to-peak amplitude (mm) of any point of a skeleton the
+/// reader accepts: twice the longest chain of [`MAX_JOINTS`] segments,
+/// each at most the diagonal 2*sqrt(3)*[`MAX_COORDINATE_MM`] of the
+/// coordinate box (about 6.9e11 mm). A saved envelope cell above it was
+/// not computed, whatever its skeleton.
+pub const MAX_AMPLITUDE_MM: f64 =
+    2.0 * MAX_JOINTS as f64 * 3.464_101_615_137_754_6 * MAX_COORDINATE_MM;
+
+// End of the issue 29 (hostile) block.
 
 /// Refuses count `n` of `item` (named as the user gave it, e.g. `--steps`)
 /// above `max`.

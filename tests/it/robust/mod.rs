@@ -6,8 +6,10 @@
 mod bounds;
 mod cells;
 mod cli_props;
+mod file_props;
 mod fit_period;
 mod folders;
+mod gait_files;
 mod inputs;
 mod limits;
 mod messages;
