@@ -5,8 +5,10 @@
 //! Normal(mu, Sigma) (a fit's estimate and covariance; radians and cycles,
 //! Sigma positive semi-definite, zero variance for a fixed input) or the
 //! empirical distribution of given samples (a bootstrap). Each region r's
-//! failure strain is T_r ~ Normal(mean_r, sd_r) of the region file
-//! (Russo et al. 2015, figure 9), one draw per region shared by its links,
+//! failure strain T_r follows the law of the region file (Russo et al.
+//! 2015, figure 9; `normal`, `lognormal` or `weibull` with the region's
+//! mean_r and sd_r, [`crate::model::failure_law`]), one draw per region
+//! shared by its links,
 //! independent of the gait and of the other regions. The gait is feasible
 //! when every link's peak strain (eq. 7, the largest over the cycle) is at
 //! most its region's T_r, i.e. when peak_r(g) <= T_r for every region, with
@@ -15,9 +17,10 @@
 //! **Estimator (conditional Monte Carlo, Rao-Blackwellised).** Given g the
 //! tissue part is exact:
 //!
-//!   P(feasible | g) = prod_r Phi((mean_r - peak_r(g)) / sd_r)
+//!   P(feasible | g) = prod_r P(T_r >= peak_r(g))
 //!
-//! (sd_r = 0: the indicator peak_r <= mean_r), so only the gait is sampled:
+//! (Phi((mean_r - peak_r) / sd_r) for a Normal; sd_r = 0: the indicator
+//! peak_r <= mean_r), so only the gait is sampled:
 //! p = E_g[P(feasible | g)]. Its variance is never above that of counting
 //! joint draws, and p is exact when the gait is (Sigma = 0 or one sample).
 //! A Normal gait is drawn by randomised quasi-Monte Carlo: the first
@@ -34,21 +37,23 @@
 //! failed when peak_r(g) > T_r. Among the failed regions the one that fails
 //! first is the one with the largest ratio peak_r / T_r, the region that
 //! would break first if the strains were raised in proportion from zero; a
-//! draw T_r <= 0 (a region with no strength, probability Phi(-mean_r/sd_r))
-//! counts as failing before any with T_r > 0, the lowest T_r first. The
+//! draw T_r <= 0 (a Normal region with no strength, probability
+//! Phi(-mean_r/sd_r); never under the positive laws) counts as failing
+//! before any with T_r > 0, the lowest T_r first. The
 //! probabilities of failing first therefore sum to the probability that some
 //! region fails, 1 - p up to Monte Carlo error. They are estimated by
-//! `tissue_draws` seeded Normal draws of T at every gait point, with the
+//! `tissue_draws` seeded draws of T (inverse CDF of one uniform per region)
+//! at every gait point, with the
 //! same replicate SE; an exact gait is evaluated once and given
 //! `tissue_draws * points` draws in each of `replicates` keyed groups.
 //! Each region also reports the probability that it holds,
-//! E_g[Phi((mean_r - peak_r(g)) / sd_r)].
+//! E_g[P(T_r >= peak_r(g))].
 //!
 //! **The level-k verdict as a special case.** Under an exact gait the
 //! verdict at level k ([`Verdict`] with [`Limits::new`]`(skel, set, k)`)
-//! calls region r feasible iff peak_r <= mean_r - k sd_r, i.e. iff the
-//! region's own probability of holding, Phi((mean_r - peak_r)/sd_r), is at
-//! least Phi(k). It speaks of one region at a time; `feasible_probability`
+//! calls region r feasible iff peak_r is at most the Phi(-k) quantile of
+//! T_r (mean_r - k sd_r for a Normal), i.e. iff the region's own
+//! probability of holding, P(T_r >= peak_r), is at least Phi(k). It speaks of one region at a time; `feasible_probability`
 //! is the probability that all hold at once.
 //!
 //! [`Verdict`]: crate::model::regions::Verdict
@@ -57,7 +62,9 @@
 use crate::error::{Error, Result};
 use crate::model::gait::{Gait, N_PARAMS, PARAM_NAMES};
 use crate::model::kinematics::{evaluate, Workspace};
-use crate::model::regions::{failure_probability, Assignment, RegionSet};
+use crate::model::regions::{
+    failure_probability, laws, Assignment, Distribution, FailureLaw, RegionSet,
+};
 use crate::model::skeleton::Skeleton;
 use crate::solvers::rng::SplitMix64;
 use nalgebra::{SMatrix, SymmetricEigen};
@@ -166,7 +173,9 @@ pub struct RegionFeasibility {
     pub name: String,
     /// Links in the region.
     pub links: usize,
-    /// Probability that the region holds, E_g[Phi((mean - peak)/sd)].
+    /// The law of its failure strain.
+    pub distribution: Distribution,
+    /// Probability that the region holds, E_g[P(T >= peak)].
     pub holds_probability: f64,
     /// Monte Carlo standard error of `holds_probability`.
     pub holds_probability_se: f64,
@@ -284,9 +293,11 @@ pub fn feasible_probability(
     settings.validate()?;
     set.validate()?;
     let assignment = Assignment::new(skel, set)?;
+    let laws = laws(set);
     let ctx = Context {
         skel,
         set,
+        laws: &laws,
         region_of: &assignment.region_of,
         tissue_draws: settings.tissue_draws,
         seed: settings.seed,
@@ -363,6 +374,7 @@ pub fn feasible_probability(
             Ok(RegionFeasibility {
                 name: reg.name.clone(),
                 links: links[r],
+                distribution: reg.distribution,
                 holds_probability: hold.0,
                 holds_probability_se: hold.1,
                 fails_first_probability: first.0,
@@ -403,6 +415,7 @@ pub fn gait_points(gait: &GaitUncertainty, settings: &FeasibilitySettings) -> Re
 struct Context<'a> {
     skel: &'a Skeleton,
     set: &'a RegionSet,
+    laws: &'a [FailureLaw],
     region_of: &'a [usize],
     tissue_draws: usize,
     seed: u64,
@@ -426,35 +439,32 @@ impl Context<'_> {
         Ok(peak)
     }
 
-    /// P(feasible | g) = prod_r Phi((mean_r - peak_r) / sd_r).
+    /// P(feasible | g) = prod_r P(T_r >= peak_r).
     fn all_hold(&self, peak: &[f64]) -> f64 {
-        self.set
-            .regions
+        self.laws
             .iter()
             .zip(peak)
-            .map(|(reg, &p)| hold_probability(p, reg.mean, reg.sd))
+            .map(|(law, &p)| law.hold_probability(p))
             .product()
     }
 
     /// The outputs of [`Context::point`] from the region peaks, tissue
     /// draws keyed by `index`.
     fn outputs(&self, peak: &[f64], index: u64) -> Vec<f64> {
-        let regions = &self.set.regions;
-        let nr = regions.len();
+        let nr = self.laws.len();
         let mut out = vec![0.0; 1 + 2 * nr];
         out[0] = self.all_hold(peak);
-        for (r, reg) in regions.iter().enumerate() {
-            out[1 + r] = hold_probability(peak[r], reg.mean, reg.sd);
+        for (r, law) in self.laws.iter().enumerate() {
+            out[1 + r] = law.hold_probability(peak[r]);
         }
         // Streams keyed by the point, not the thread: results do not
         // depend on how rayon splits the work.
         let mut rng = SplitMix64(self.seed ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03));
-        let normal = Normal::standard();
         let weight = 1.0 / self.tissue_draws as f64;
         for _ in 0..self.tissue_draws {
             let mut first: Option<(usize, f64)> = None;
-            for (r, reg) in regions.iter().enumerate() {
-                let t = reg.mean + reg.sd * normal.inverse_cdf(open_unit(&mut rng));
+            for (r, law) in self.laws.iter().enumerate() {
+                let t = law.quantile(open_unit(&mut rng));
                 if peak[r] > t && first.is_none_or(|(q, tq)| earlier(peak[r], t, peak[q], tq)) {
                     first = Some((r, t));
                 }
@@ -644,6 +654,7 @@ impl GaitOffsets {
 pub struct CommonDraws<'a> {
     skel: &'a Skeleton,
     set: &'a RegionSet,
+    laws: Vec<FailureLaw>,
     region_of: Vec<usize>,
     offsets: GaitOffsets,
 }
@@ -663,6 +674,7 @@ impl<'a> CommonDraws<'a> {
         Ok(CommonDraws {
             skel,
             set,
+            laws: laws(set),
             region_of: Assignment::new(skel, set)?.region_of,
             offsets: GaitOffsets::normal(cov, settings)?,
         })
@@ -682,6 +694,7 @@ impl<'a> CommonDraws<'a> {
         let ctx = Context {
             skel: self.skel,
             set: self.set,
+            laws: &self.laws,
             region_of: &self.region_of,
             tissue_draws: 1,
             seed: 0,

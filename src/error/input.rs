@@ -312,7 +312,7 @@ pub enum InputError {
         v: f64,
     },
     /// A region's mean failure strain is not a positive fraction.
-    #[error("region `{region}`: mean failure strain {mean} must be a fraction in (0, 2] (e.g. 0.0989 for 9.89%, not 9.89)")]
+    #[error("region `{region}`: mean failure strain {mean} must be a fraction in (0, 10] (e.g. 0.0989 for 9.89%, not 9.89)")]
     RegionMean {
         /// The region.
         region: String,
@@ -326,6 +326,18 @@ pub enum InputError {
         region: String,
         /// The value found.
         sd: f64,
+    },
+    /// A Weibull region's SD / mean is outside what its shape can be solved for.
+    #[error("region `{region}`: a Weibull failure strain needs SD / mean in [{lo}, {hi}], not {cv:.4e}: give SD = 0 for a fixed limit, or another distribution")]
+    RegionSpread {
+        /// The region.
+        region: String,
+        /// SD / mean found.
+        cv: f64,
+        /// The smallest accepted.
+        lo: f64,
+        /// The largest accepted.
+        hi: f64,
     },
     /// A region has no tensile samples.
     #[error("region `{region}`: n = 0: a limit needs at least one tensile sample")]

@@ -1,10 +1,11 @@
 //! The region file format: TOML, one `[[region]]` table per region with its
 //! name, its polygon in the normalized (u, v) planform and its failure
-//! strain statistics (mean, SD, n). The parser keeps each value's line and
+//! strain statistics (the law's `distribution`, normal when absent; mean,
+//! SD, n). The parser keeps each value's line and
 //! hands the set to the model's one validation (`RegionSet::check`).
 
 use crate::error::{toml_error, Error, InputError, Result};
-use crate::model::regions::{Region, RegionLines, RegionSet};
+use crate::model::regions::{Distribution, Region, RegionLines, RegionSet};
 use serde::Deserialize;
 use std::path::Path;
 use toml::Spanned;
@@ -24,6 +25,8 @@ struct RawSet {
 struct RawRegion {
     name: Spanned<String>,
     polygon: Spanned<Vec<[f64; 2]>>,
+    #[serde(default)]
+    distribution: Option<Spanned<Distribution>>,
     mean: Spanned<f64>,
     sd: Spanned<f64>,
     n: Spanned<u32>,
@@ -49,6 +52,7 @@ impl RegionSet {
             .map(|r| RegionLines {
                 name: at(r.name.span()),
                 polygon: at(r.polygon.span()),
+                distribution: r.distribution.as_ref().and_then(|d| at(d.span())),
                 mean: at(r.mean.span()),
                 sd: at(r.sd.span()),
                 n: at(r.n.span()),
@@ -62,6 +66,7 @@ impl RegionSet {
                 .map(|r| Region {
                     name: r.name.into_inner(),
                     polygon: r.polygon.into_inner(),
+                    distribution: r.distribution.map(Spanned::into_inner).unwrap_or_default(),
                     mean: r.mean.into_inner(),
                     sd: r.sd.into_inner(),
                     n: r.n.into_inner(),

@@ -31,9 +31,10 @@ pub(crate) fn links_csv(skel: &Skeleton, ws: &Workspace) -> String {
 
 /// The links table with region columns after the contract columns:
 /// `radial,joint,peak_strain,rest_length_mm,area_mm2,region,limit,share_of_limit,failure_probability`.
-/// `limit` is mean - k*SD of the link's region (fraction), `share_of_limit`
-/// peak strain / limit, `failure_probability` P(threshold < peak strain)
-/// with the threshold Normal(mean, SD). `limits` and `verdict` belong to
+/// `limit` is the level-k limit of the link's region (fraction; mean - k*SD
+/// for a Normal), `share_of_limit` peak strain / limit,
+/// `failure_probability` P(threshold <= peak strain) under the region's
+/// law. `limits` and `verdict` belong to
 /// `set` on `skel` with the gait of `ws`.
 pub(crate) fn links_csv_with_regions(
     skel: &Skeleton,

@@ -669,6 +669,7 @@ pub fn parse_sites(text: &str, path: &Path) -> Result<Sites> {
             .map(|s| Region {
                 name: s.name.clone(),
                 polygon: s.polygon.clone(),
+                distribution: Default::default(),
                 mean: 1.0,
                 sd: 0.0,
                 n: 1,

@@ -119,3 +119,12 @@ pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>> {
     }
     Ok(bytes)
 }
+
+/// Largest accepted mean failure strain of a region (1000%): an artificial
+/// fin's elastomer may stretch that far before it fails; connective tissue
+/// fails near 10%.
+pub const MAX_MEAN_STRAIN: f64 = 10.0;
+/// The coefficients of variation (SD / mean) a Weibull region may have:
+/// shapes from about 0.1 to 1300, where the moment equations stay well
+/// conditioned (tissue has about 0.25).
+pub const WEIBULL_CV: (f64, f64) = (1e-3, 10.0);

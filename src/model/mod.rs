@@ -9,6 +9,7 @@
 //! May use: `crate::error` and `crate::solvers`. Nothing above it.
 
 pub mod chain;
+pub mod failure_law;
 pub mod gait;
 pub mod kinematics;
 pub mod limits;

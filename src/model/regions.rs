@@ -9,9 +9,13 @@
 //! listed, on a shared edge); a link no region contains goes to the nearest
 //! (smallest distance to its boundary, in (u, v)) and is counted.
 //!
-//! A gait is feasible at level k when every link's peak strain is at most
-//! mean - k*SD of its region. A link's failure probability takes its
-//! threshold as Normal(mean, SD): P = Phi((strain - mean)/SD).
+//! Each region's failure strain T follows the law its `distribution` names
+//! ([`crate::model::failure_law`]): `normal` (also when the key is absent,
+//! the meaning of the files written before it existed), `lognormal` or
+//! `weibull`, with the region's mean and SD. A gait is feasible at level k
+//! when every link's peak strain is at most its region's Phi(-k) quantile
+//! of T: mean - k*SD for the Normal. A link's failure probability is
+//! P(T <= strain).
 //!
 //! File format (strains as fractions, not percent):
 //!
@@ -20,6 +24,7 @@
 //! [[region]]
 //! name = "P1"
 //! polygon = [[0.0, 0.0], [0.45, 0.0], [0.45, 0.25], [0.0, 0.25]]
+//! distribution = "lognormal"       # normal | lognormal | weibull; normal if absent
 //! mean = 0.072
 //! sd = 0.026
 //! n = 4
@@ -27,13 +32,16 @@
 //!
 //! Refused, each with its own [`InputError`] naming the line: unknown keys,
 //! no regions, duplicate names, degenerate polygons ([`PolygonFault`]),
-//! overlapping polygons, mean outside (0, 2], SD < 0, n = 0; and, once a
+//! overlapping polygons, mean outside (0, 10], SD < 0, n = 0, a Weibull
+//! whose SD / mean lies outside [`WEIBULL_CV`]; and, once a
 //! skeleton is given, a file whose polygons contain none of its links.
 //! Geometric tests use an absolute tolerance of 1e-12 in (u, v); overlaps
 //! thinner than 1e-7 are not detected.
 
 use crate::error::{Error, InputError, PolygonFault, Result};
+pub use crate::model::failure_law::{Distribution, FailureLaw};
 use crate::model::kinematics::Workspace;
+use crate::model::limits::{MAX_MEAN_STRAIN, WEIBULL_CV};
 use crate::model::skeleton::Skeleton;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -54,12 +62,44 @@ pub struct Region {
     pub name: String,
     /// Polygon vertices (u, v), at least 3, simple, non-zero area.
     pub polygon: Vec<[f64; 2]>,
+    /// The family of the failure strain's law; `normal` when the file
+    /// omits the key.
+    #[serde(default)]
+    pub distribution: Distribution,
     /// Mean failure strain (fraction), > 0.
     pub mean: f64,
     /// SD of the failure strain (fraction), >= 0.
     pub sd: f64,
     /// Number of tensile samples.
     pub n: u32,
+}
+
+impl Region {
+    /// The law of the region's failure strain; `None` only for a region
+    /// [`RegionSet::validate`] refuses (a Weibull of too small or too large
+    /// a spread).
+    pub fn law(&self) -> Option<FailureLaw> {
+        FailureLaw::new(self.distribution, self.mean, self.sd)
+    }
+
+    /// The limit at level k: the law's Phi(-k) quantile, mean - k*SD for the
+    /// Normal (and for SD = 0).
+    pub fn limit(&self, k: f64) -> f64 {
+        match self.law() {
+            Some(FailureLaw::Normal { .. } | FailureLaw::Point(_)) => self.mean - k * self.sd,
+            Some(law) => law.quantile(failure_probability(-k, 0.0, 1.0)),
+            None => f64::NAN,
+        }
+    }
+}
+
+/// The laws of a validated set's regions, in its order (the point mass at
+/// the mean for a region whose law is undefined, which validation refuses).
+pub(crate) fn laws(set: &RegionSet) -> Vec<FailureLaw> {
+    set.regions
+        .iter()
+        .map(|r| r.law().unwrap_or(FailureLaw::Point(r.mean)))
+        .collect()
 }
 
 /// A region file's contents.
@@ -82,6 +122,7 @@ pub struct RegionSet {
 pub(crate) struct RegionLines {
     pub(crate) name: Option<usize>,
     pub(crate) polygon: Option<usize>,
+    pub(crate) distribution: Option<usize>,
     pub(crate) mean: Option<usize>,
     pub(crate) sd: Option<usize>,
     pub(crate) n: Option<usize>,
@@ -95,11 +136,6 @@ pub const SIDECAR_NAME: &str = "samples.toml";
 
 /// The column header of a tensile record, as raygait writes and suggests it.
 pub const RECORD_HEADER: &str = "time_s,load_N,displacement_mm";
-
-/// Largest accepted mean failure strain (200%). Connective tissue fails far
-/// below it, so a larger value is almost surely a percentage typed as a
-/// fraction (9.89 for 0.0989).
-pub(crate) const MAX_MEAN: f64 = 2.0;
 
 /// Twice the signed area of a polygon.
 fn twice_area(p: &[[f64; 2]]) -> f64 {
@@ -292,8 +328,9 @@ fn overlap_point(a: &[[f64; 2]], b: &[[f64; 2]]) -> Option<[f64; 2]> {
 }
 
 impl RegionSet {
-    /// Refuses: no regions, duplicate names, mean outside (0, 2], SD < 0 or
-    /// not finite, n = 0, degenerate polygons (< 3 vertices, non-finite or
+    /// Refuses: no regions, duplicate names, mean outside (0, 10], SD < 0 or
+    /// not finite, a Weibull whose SD / mean lies outside [`WEIBULL_CV`],
+    /// n = 0, degenerate polygons (< 3 vertices, non-finite or
     /// repeated vertices, zero area, self-intersecting), overlapping
     /// polygons. Each fault is its own [`InputError`] variant.
     pub fn validate(&self) -> Result<()> {
@@ -317,7 +354,7 @@ impl RegionSet {
             if self.regions[..i].iter().any(|q| q.name == r.name) {
                 return Err(bad(at.name, InputError::DuplicateRegion { name: region }));
             }
-            if !(r.mean.is_finite() && r.mean > 0.0 && r.mean <= MAX_MEAN) {
+            if !(r.mean.is_finite() && r.mean > 0.0 && r.mean <= MAX_MEAN_STRAIN) {
                 return Err(bad(
                     at.mean,
                     InputError::RegionMean {
@@ -328,6 +365,11 @@ impl RegionSet {
             }
             if !(r.sd.is_finite() && r.sd >= 0.0) {
                 return Err(bad(at.sd, InputError::RegionSd { region, sd: r.sd }));
+            }
+            if r.law().is_none() {
+                let (cv, lo, hi) = (r.sd / r.mean, WEIBULL_CV.0, WEIBULL_CV.1);
+                let what = InputError::RegionSpread { region, cv, lo, hi };
+                return Err(bad(at.distribution.or(at.sd), what));
             }
             if r.n == 0 {
                 return Err(bad(at.n, InputError::RegionSamples { region }));
@@ -422,7 +464,7 @@ impl Assignment {
 pub struct Limits {
     /// The level k.
     pub level: f64,
-    /// Limit of each link (fraction): mean - k*SD of its region.
+    /// Limit of each link (fraction): its region's [`Region::limit`].
     pub link: Vec<f64>,
     /// Limit of each region.
     pub region: Vec<f64>,
@@ -442,7 +484,8 @@ impl Limits {
     }
 
     /// Limits of `skel`'s links from `set` at level `k` (finite). Refuses a
-    /// level that makes a region's limit non-positive.
+    /// level that makes a region's limit non-positive (a Normal's mean - k*SD)
+    /// or not a number (a quantile beyond double precision).
     pub fn new(skel: &Skeleton, set: &RegionSet, k: f64) -> Result<Limits> {
         if !k.is_finite() {
             return Err(Error::setting(
@@ -451,12 +494,16 @@ impl Limits {
             ));
         }
         let a = Assignment::new(skel, set)?;
-        let region: Vec<f64> = set.regions.iter().map(|r| r.mean - k * r.sd).collect();
-        if let Some((i, l)) = region.iter().enumerate().find(|(_, &l)| l <= 0.0) {
+        let region: Vec<f64> = set.regions.iter().map(|r| r.limit(k)).collect();
+        if let Some((i, l)) = region
+            .iter()
+            .enumerate()
+            .find(|(_, &l)| l.is_nan() || l <= 0.0)
+        {
             return Err(Error::setting(
                 "level",
                 format!(
-                    "k = {k} puts the limit of region `{}` at {l:.4} <= 0: use a smaller k",
+                    "k = {k} puts the limit of region `{}` at {l:.4}, not a positive strain: use a smaller k",
                     set.regions[i].name
                 ),
             ));
@@ -485,6 +532,7 @@ impl Limits {
                 regions: vec![Region {
                     name: "all".into(),
                     polygon: Vec::new(),
+                    distribution: Distribution::Normal,
                     mean: limit,
                     sd: 0.0,
                     n: 0,
@@ -495,7 +543,8 @@ impl Limits {
     }
 }
 
-/// Probability that a threshold ~ Normal(mean, sd) lies below `strain`.
+/// Probability that a threshold ~ Normal(mean, sd) lies below `strain` (the
+/// `normal` law; [`FailureLaw::failure_probability`] for any).
 pub fn failure_probability(strain: f64, mean: f64, sd: f64) -> f64 {
     if sd > 0.0 {
         0.5 * statrs::function::erf::erfc(-(strain - mean) / (sd * std::f64::consts::SQRT_2))
@@ -542,7 +591,8 @@ pub struct Verdict {
     pub regions: Vec<RegionVerdict>,
     /// Links assigned to their nearest region (no region contains them).
     pub nearest_assigned_links: usize,
-    /// Failure probability of each link (Normal threshold).
+    /// Failure probability of each link, P(T <= peak strain) under its
+    /// region's law.
     #[serde(skip)]
     pub link_failure_probability: Vec<f64>,
     /// Peak strain / limit of each link.
@@ -599,12 +649,12 @@ impl Verdict {
         let (mut over_area, mut total_area) = (0.0, 0.0);
         let mut probs = Vec::with_capacity(links.len());
         let mut share = Vec::with_capacity(links.len());
+        let laws = laws(set);
         for (l, link) in links.iter().enumerate() {
             let ri = limits.region_of[l];
             let e = peaks[l];
             let lim = limits.link[l];
-            let reg = &set.regions[ri];
-            let p = failure_probability(e, reg.mean, reg.sd);
+            let p = laws[ri].failure_probability(e);
             probs.push(p);
             share.push(e / lim);
             total_area += link.area;

@@ -5,8 +5,8 @@
 //! it stands for (rest joints (r,s-1), (r,s), (r+1,s), (r+1,s-1); see
 //! `skeleton.rs`) and filled by its peak strain over the cycle (eq. 7), by
 //! that strain as a share of its regional limit, or by the probability that
-//! it exceeds its region's failure strain ~ Normal(mean, SD) (figure 9),
-//! Phi((peak - mean) / SD) for the gait taken as exact. Region polygons are mapped
+//! it exceeds its region's failure strain T (figure 9; the region's law),
+//! P(T <= peak) for the gait taken as exact. Region polygons are mapped
 //! back from (u, v) to millimetres (x = u*span, y = y_min + v*chord) and
 //! outlined; links over their limit get a red outline. Both axes share one
 //! scale, so the planform keeps its shape: x span-wise from the body
@@ -16,7 +16,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::kinematics::Workspace;
-use crate::model::regions::{failure_probability, link_uv, Limits, RegionSet};
+use crate::model::regions::{laws, link_uv, Limits, RegionSet};
 use crate::model::skeleton::Skeleton;
 use crate::plot::kit::{
     de, draw_lines, fill_quads, flip, headed, link_quads, planform, radial_lines, region_outline,
@@ -38,8 +38,8 @@ pub enum ColorBy {
     /// Peak strain divided by the link's regional limit (needs regions).
     Share,
     /// The probability that the link's peak strain exceeds its region's
-    /// failure strain ~ Normal(mean, SD), the gait taken as exact:
-    /// Phi((peak - mean) / SD) (needs regions).
+    /// failure strain T under the region's law, the gait taken as exact:
+    /// P(T <= peak), Phi((peak - mean) / SD) for a Normal (needs regions).
     #[serde(rename = "failure-probability")]
     FailureProbability,
 }
@@ -128,14 +128,13 @@ impl StrainMap {
                 (ColorBy::Share, Some((_, lim))) => {
                     peak.iter().zip(&lim.link).map(|(e, m)| e / m).collect()
                 }
-                (ColorBy::FailureProbability, Some((set, lim))) => peak
-                    .iter()
-                    .zip(&lim.region_of)
-                    .map(|(&e, &r)| {
-                        let reg = &set.regions[r];
-                        failure_probability(e, reg.mean, reg.sd)
-                    })
-                    .collect(),
+                (ColorBy::FailureProbability, Some((set, lim))) => {
+                    let laws = laws(set);
+                    peak.iter()
+                        .zip(&lim.region_of)
+                        .map(|(&e, &r)| laws[r].failure_probability(e))
+                        .collect()
+                }
                 (ColorBy::Share, None) => return Err(Error::setting(
                     "color-by",
                     "`share` colours by strain / regional limit: give a region file (--regions)",

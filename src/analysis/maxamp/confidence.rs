@@ -98,7 +98,7 @@ impl ConfidenceSolution {
         let g = &r.gait;
         let mut out = format!(
             "largest amplitude at {} with probability >= {} that every link holds \
-             (tissue Normal(mean, SD) per region; level k = {:.3} under one region and an exact gait):\n\
+             (each region's failure strain under its law; level k = {:.3} under one region and an exact gait):\n\
              gait: theta_max {:.4} deg, Nc {:.4}, Ns {:.4}, delta {:.4} deg\n\
              amplitude: {:.2} mm peak-to-peak ({:.4} of the chord)",
             model.target_label(),
