@@ -51,7 +51,8 @@ enum Command {
     #[command(subcommand)]
     Skeleton(cli::skeleton::SkeletonCmd),
     /// Tensile tests of the cross-bracing to regional failure limits (a
-    /// region file), with the paper's t-test and ANOVA.
+    /// region file), with the paper's t-test and ANOVA and the failure
+    /// strain's law (normal, lognormal or Weibull) chosen by AIC.
     Limits(cli::limits::LimitsArgs),
     /// Check the rigid-segment / hinge-joint model on a radial scanned flat
     /// and deformed.

@@ -15,7 +15,8 @@ use std::path::{Path, PathBuf};
 pub(crate) const OUT_FILE: &str = "regions.toml";
 
 /// Tensile tests of the cross-bracing to regional failure limits (a
-/// region file), with the paper's t-test and ANOVA.
+/// region file), with the paper's t-test and ANOVA and the failure
+/// strain's law (normal, lognormal or Weibull) chosen by AIC.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, clap::Args)]
 #[serde(default)]
 pub struct LimitsRequest {

@@ -21,15 +21,20 @@
 //!   0.4 * peak; a row exactly at 40% is its own failure point.
 //! - per region (site) of each species: mean, SD (n - 1 denominator) and n of
 //!   the failure strains; statistics in [`stats`].
+//! - the law of the failure strain: normal, lognormal and Weibull fitted by
+//!   maximum likelihood to each region, the family with the lowest summed
+//!   AIC written ([`fit`]).
 //!
 //! The record, sidecar and sites file formats and their readers are
 //! `crate::io::tensile`; the run that writes region files and figures is
 //! the `limits` request, `crate::request::limits`.
 
+pub mod fit;
 pub mod stats;
 
 use crate::error::{Error, InputError, Result};
-use crate::model::regions::{Region, RegionSet};
+use crate::model::regions::{Distribution, Region, RegionSet};
+use fit::{choose, fit_lines, fits, FamilyFit, LawFit};
 use serde::{Deserialize, Serialize};
 use stats::{anova, summary, welch, Anova, Summary, Welch};
 use std::path::PathBuf;
@@ -288,6 +293,9 @@ pub struct RegionStats {
     pub mean: f64,
     /// SD (fraction, n - 1 denominator; 0 for one sample).
     pub sd: f64,
+    /// Each family's maximum-likelihood fit (empty with fewer than two
+    /// distinct samples).
+    pub fits: Vec<LawFit>,
 }
 
 /// One species: its samples pooled, its regions, and the ANOVA across them.
@@ -309,6 +317,10 @@ pub struct SpeciesReport {
     pub sd: f64,
     /// Regions with samples, in the sites file's order.
     pub regions: Vec<RegionStats>,
+    /// The family written to the region file: the lowest summed AIC.
+    pub distribution: Distribution,
+    /// Each family's fits summed over the regions.
+    pub distribution_fits: Vec<FamilyFit>,
     /// Sites without samples (left out of the region file).
     pub untested_sites: Vec<String>,
     /// One-way ANOVA of failure strain across regions.
@@ -539,6 +551,7 @@ fn species_report(sf: &Sites, mine: &[&SampleResult], warnings: &mut Vec<String>
             n,
             mean,
             sd,
+            fits: fits(&xs),
         });
         groups.push(xs);
     }
@@ -563,6 +576,8 @@ fn species_report(sf: &Sites, mine: &[&SampleResult], warnings: &mut Vec<String>
         Ok(a) => (Some(a), None),
         Err(why) => (None, Some(why)),
     };
+    let per_region: Vec<&[LawFit]> = regions.iter().map(|r| r.fits.as_slice()).collect();
+    let (distribution_fits, distribution) = choose(&per_region);
     SpeciesReport {
         species: sf.species.clone(),
         description: sf.description.clone(),
@@ -572,6 +587,8 @@ fn species_report(sf: &Sites, mine: &[&SampleResult], warnings: &mut Vec<String>
         mean: pooled.mean,
         sd: pooled.sd,
         regions,
+        distribution,
+        distribution_fits,
         untested_sites: untested,
         anova,
         anova_note,
@@ -608,7 +625,8 @@ fn comparisons(species: &[SpeciesReport], results: &[SampleResult]) -> Vec<Compa
 
 impl SpeciesReport {
     /// The region file of this species: each tested site's polygon (from
-    /// `sites`) with its failure-strain mean, SD and n. Validated as
+    /// `sites`) with the chosen law and its mean and SD ([`fit`]; the
+    /// sample's for the Normal and for a region not fitted) and n. Validated as
     /// [`RegionSet::read`] would.
     pub(crate) fn region_set(&self, sites: &Sites) -> Result<RegionSet> {
         let regions = self
@@ -621,11 +639,17 @@ impl SpeciesReport {
                     .find(|s| s.name == r.name)
                     .map(|s| s.polygon.clone())
                     .unwrap_or_default();
+                let law = r
+                    .fits
+                    .iter()
+                    .find(|f| f.distribution == self.distribution)
+                    .filter(|f| f.distribution != Distribution::Normal);
                 Region {
                     name: r.name.clone(),
                     polygon,
-                    mean: r.mean,
-                    sd: r.sd,
+                    distribution: self.distribution,
+                    mean: law.map_or(r.mean, |f| f.mean),
+                    sd: law.map_or(r.sd, |f| f.sd),
                     n: u32::try_from(r.n).unwrap_or(u32::MAX),
                 }
             })
@@ -670,8 +694,9 @@ impl SpeciesReport {
                 .into(),
             "failure strain interpolated linearly to exactly 40%; strain = (d - d_first) / gauge length."
                 .into(),
-            "Per region: mean, SD (n - 1) and n of the failure strain (fractions).".into(),
+            "Per region: mean, SD and n of the failure strain (fractions).".into(),
         ];
+        c.extend(fit_lines(&self.distribution_fits, self.distribution));
         match (&self.anova, &self.anova_note) {
             (Some(a), _) => c.push(format!(
                 "One-way ANOVA across regions: F({}, {}) = {:.4}, p = {:.4e}.",
@@ -716,6 +741,11 @@ impl LimitsReport {
                     100.0 * r.sd
                 ));
             }
+            out.extend(
+                fit_lines(&s.distribution_fits, s.distribution)
+                    .iter()
+                    .map(|l| format!("  {l}")),
+            );
             match (&s.anova, &s.anova_note) {
                 (Some(a), _) => out.push(format!(
                     "  one-way ANOVA across regions: F({}, {}) = {:.3}, p = {}",
