@@ -455,7 +455,8 @@ def feasible_probability(
     steps: int = 100,
 ) -> dict:
     """The probability that every link of ``skel`` holds under ``gait``,
-    each region's failure strain Normal(mean, SD) and, for a :class:`Fit`
+    each region's failure strain under its law (normal, lognormal or
+    Weibull) and, for a :class:`Fit`
     or a ``fit --json`` file, the gait uncertain too (its covariance): the
     ``feasibility`` object of ``raygait simulate --regions ... --json``
     (``feasible_probability``, its standard error, and per region the

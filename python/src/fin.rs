@@ -464,8 +464,9 @@ impl Verdict {
     }
 }
 
-/// Judges `gait` on `skel` against `regions`: each link's limit is
-/// mean - level*SD of its region; peak strains over `steps` samples.
+/// Judges `gait` on `skel` against `regions`: each link's limit is its
+/// region's level-k limit (mean - level*SD for a normal law, the
+/// Phi(-level) quantile for any); peak strains over `steps` samples.
 /// Returns a `Verdict` (feasible, exceed_area_fraction, regions).
 #[pyfunction]
 #[pyo3(signature = (skel, gait, regions, level=0.0, steps=100))]

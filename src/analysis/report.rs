@@ -4,9 +4,10 @@
 //! `margin_amplitude_mm`, `up_down_ratio`. These names are contracts. The
 //! links and positions tables are `crate::io::report`.
 
+use crate::analysis::feasibility::Feasibility;
 use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::Workspace;
-use crate::model::regions::Verdict;
+use crate::model::regions::{failure_probability, Distribution, Verdict};
 use crate::model::skeleton::Skeleton;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -124,17 +125,14 @@ impl SimulateSummary {
 }
 
 impl Verdict {
-    /// A short human-readable verdict.
+    /// The verdict's detail: the area over the limits and each region's
+    /// margin (the line that states the verdict is [`VerdictLine`], which
+    /// needs the probability that the gait holds).
     pub fn human(&self) -> String {
         let mut out = format!(
-            "verdict at level k = {}: {} ({:.1}% of the fin area over its limit)",
-            self.level,
-            if self.feasible {
-                "FEASIBLE"
-            } else {
-                "NOT FEASIBLE"
-            },
-            100.0 * self.exceed_area_fraction
+            "  {:.1}% of the fin area over its limit at level k = {}",
+            100.0 * self.exceed_area_fraction,
+            self.level
         );
         for r in &self.regions {
             match (r.peak_strain, r.margin) {
@@ -163,5 +161,95 @@ impl Verdict {
             );
         }
         out
+    }
+}
+
+/// The one verdict line (issue 27, item 3) and its numbers, the `--json`
+/// keys beside the verdict's own:
+/// `FEASIBLE at the mean limits (k = 0); probability every region holds
+/// 0.55 — D2 fails first with probability 0.36`.
+///
+/// The verdict compares each region's peak strain with its limit at level
+/// k (mean - k SD for a Normal, the Phi(-k) quantile for any law); the
+/// probability is [`Feasibility::feasible_probability`], that every region
+/// holds at once; the region named is the one most likely to fail first
+/// ([`crate::analysis::feasibility`], "Which region fails first"), with
+/// that probability (docs/uncertainty.md, "The verdict line").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VerdictLine {
+    /// The line as printed.
+    pub verdict_line: String,
+    /// The probability that every region holds.
+    pub feasible_probability: f64,
+    /// The region most likely to fail first; `null` when none failed in
+    /// any tissue draw.
+    pub fails_first_region: Option<String>,
+    /// Its probability of failing first.
+    pub fails_first_probability: Option<f64>,
+}
+
+/// A probability to two decimals, or to four (or as a bound) where two
+/// would round it to 0 or 1.
+fn probability_text(p: f64) -> String {
+    if p == 0.0 || p == 1.0 {
+        format!("{p}")
+    } else if (0.005..0.995).contains(&p) {
+        format!("{p:.2}")
+    } else if p < 5e-5 {
+        "< 0.0001".into()
+    } else if p >= 0.99995 {
+        "> 0.9999".into()
+    } else {
+        format!("{p:.4}")
+    }
+}
+
+impl VerdictLine {
+    /// The line of a gait judged `feasible` at level `k` whose probability
+    /// of holding is `f`.
+    pub fn new(feasible: bool, k: f64, f: &Feasibility) -> VerdictLine {
+        let normal = f
+            .regions
+            .iter()
+            .all(|r| r.distribution == Distribution::Normal);
+        let limits = match (normal, k == 0.0) {
+            (true, true) => "the mean limits".to_string(),
+            (true, false) => format!("the mean - {k} SD limits"),
+            (false, true) => "the median limits".to_string(),
+            (false, false) => {
+                let q = 100.0 * failure_probability(-k, 0.0, 1.0);
+                if q >= 0.01 {
+                    format!("the {q:.2}% quantile limits")
+                } else {
+                    format!("the {q:.2e}% quantile limits")
+                }
+            }
+        };
+        let first = f
+            .regions
+            .iter()
+            .filter(|r| r.fails_first_probability > 0.0)
+            .max_by(|a, b| {
+                a.fails_first_probability
+                    .total_cmp(&b.fails_first_probability)
+            });
+        let tail = match first {
+            Some(r) => format!(
+                "{} fails first with probability {}",
+                r.name,
+                probability_text(r.fails_first_probability)
+            ),
+            None => "no region failed in any tissue draw".to_string(),
+        };
+        VerdictLine {
+            verdict_line: format!(
+                "{} at {limits} (k = {k}); probability every region holds {} \u{2014} {tail}",
+                if feasible { "FEASIBLE" } else { "NOT FEASIBLE" },
+                probability_text(f.feasible_probability)
+            ),
+            feasible_probability: f.feasible_probability,
+            fails_first_region: first.map(|r| r.name.clone()),
+            fails_first_probability: first.map(|r| r.fails_first_probability),
+        }
     }
 }

@@ -14,11 +14,13 @@ use crate::analysis::maxamp::{
     largest_theta_at_confidence, maximize_goal, ConfidenceKeys, Goal, MaxAmpReport, MaxAmpSettings,
     Model, Objective, SpaceSpec, Status, Target,
 };
+use crate::analysis::report::VerdictLine;
 use crate::error::{Error, Result};
 use crate::io::gait::GaitFile;
 use crate::io::OutputSet;
 use crate::model::gait::{Gait, GaitDeg};
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
+use crate::model::regions::{Limits, Verdict};
 use crate::solvers::progress::OnProgress;
 use crate::Skeleton;
 use serde::{Deserialize, Serialize};
@@ -62,7 +64,7 @@ pub struct MaxampRequest {
     pub space: SpaceArgs,
     /// Confidence P (0 < P < 1): the largest amplitude whose probability
     /// that every link holds is at least P, each region's failure strain
-    /// Normal(mean, SD) and, when --gait is a `fit --json` file with
+    /// under its law (normal, lognormal, weibull) and, when --gait is a `fit --json` file with
     /// `gait_covariance`, the gait uncertain too. theta_max must be the only
     /// free input (--gait, or --fix the others). Instead of --level.
     #[arg(long, value_name = "P", conflicts_with_all = ["level", "objective", "free"])]
@@ -123,6 +125,10 @@ pub struct Headroom {
     pub headroom_percent: f64,
     /// Largest feasible minus given amplitude (mm).
     pub headroom_mm: f64,
+    /// The given gait's verdict line at the limits' level and the
+    /// probability that it holds (under its covariance when its file has
+    /// one).
+    pub given_verdict: VerdictLine,
 }
 
 /// A given gait against the optimum (`[reference]` of a problem file,
@@ -274,14 +280,22 @@ pub fn delta_ratio(g: &GaitDeg) -> Result<f64> {
 /// The headroom of gait `g` against the largest feasible amplitude
 /// `largest_mm` at the model's target.
 fn headroom(
-    skel: &Skeleton,
-    model: &Model,
+    (skel, model, limits): (&Skeleton, &Model, &Limits),
     steps: usize,
-    g: GaitDeg,
+    given: GaitFile,
     largest_mm: f64,
 ) -> Result<Headroom> {
+    let g = given.gait;
     let mut ws = Workspace::uniform(skel, steps, EvalOptions::default())?;
     evaluate(skel, &mut ws, &Gait::from(g))?;
+    let verdict = Verdict::new(skel, &ws, limits);
+    let f = super::simulate::holds(
+        skel,
+        steps,
+        Gait::from(g),
+        given.covariance,
+        limits.regions(),
+    )?;
     let (given, _, _) = model.amplitude(&ws);
     if given <= 0.0 {
         return Err(Error::setting(
@@ -294,6 +308,7 @@ fn headroom(
         given_amplitude_mm: given,
         headroom_percent: 100.0 * (largest_mm / given - 1.0),
         headroom_mm: largest_mm - given,
+        given_verdict: VerdictLine::new(verdict.feasible, verdict.level, &f),
     })
 }
 
@@ -415,10 +430,14 @@ impl Request for MaxampRequest {
         }
         let report = result.report(&model, &space, &settings);
         let headroom = given
-            .map(|g| headroom(&skel, &model, self.steps, g.gait, report.amplitude_mm))
+            .map(|g| headroom((&skel, &model, &limits), self.steps, g, report.amplitude_mm))
             .transpose()?;
         if let Some(h) = &headroom {
-            human = format!("{human}\n{}", headroom_line(&report, h, self.confidence));
+            human = format!(
+                "{human}\n{}\ngiven gait: {}",
+                headroom_line(&report, h, self.confidence),
+                h.given_verdict.verdict_line
+            );
         }
         if let Some(cmp) = &reference {
             human = format!("{human}\n{}", reference_line(objective, cmp));

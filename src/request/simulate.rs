@@ -7,7 +7,7 @@ use super::{
 use crate::analysis::feasibility::{
     feasible_probability, Feasibility, FeasibilitySettings, GaitUncertainty,
 };
-use crate::analysis::report::SimulateSummary;
+use crate::analysis::report::{SimulateSummary, VerdictLine};
 use crate::error::{Error, Result};
 use crate::io::report::{links_csv, links_csv_with_regions, positions_csv};
 use crate::io::{write_atomic, OutputSet};
@@ -55,8 +55,8 @@ pub struct SimulateRequest {
     #[arg(long, alias = "strain-map", value_name = "BASE")]
     pub plot: Option<PathBuf>,
     /// What colours the strain map: peak strain, its share of the regional
-    /// limit, or the probability that it exceeds its region's
-    /// Normal(mean, SD) failure strain (both need --regions).
+    /// limit, or the probability that it exceeds its region's failure
+    /// strain (its region's law; both need --regions).
     #[arg(long, value_enum, default_value_t)]
     pub color_by: ColorBy,
     /// Draw the fin deformed at phases 0, 1/3 and 2/3 of the cycle to
@@ -96,8 +96,10 @@ impl Default for SimulateRequest {
 }
 
 /// The `simulate --json` object: the summary, plus the verdict keys
-/// (`feasible`, `exceed_area_fraction`, `regions`, ...) and the
-/// probability that the gait holds when limits are given.
+/// (`feasible`, `exceed_area_fraction`, `regions`, ...), the
+/// probability that the gait holds (`feasibility`) and the verdict line's
+/// keys (`verdict_line`, `feasible_probability`, `fails_first_region`,
+/// `fails_first_probability`) when limits are given.
 #[derive(Debug, Clone, Serialize)]
 pub struct SimulateAnswer {
     /// The summary.
@@ -109,16 +111,21 @@ pub struct SimulateAnswer {
     /// The probability that the gait holds, when a region file was given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub feasibility: Option<Feasibility>,
+    /// The verdict line and its numbers, when a region file was given.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub verdict_line: Option<VerdictLine>,
 }
 
 impl Answer for SimulateAnswer {
     fn human(&self) -> String {
         let mut out = self.summary.human();
-        if let Some(v) = &self.verdict {
+        if let (Some(v), Some(f), Some(line)) =
+            (&self.verdict, &self.feasibility, &self.verdict_line)
+        {
+            out.push('\n');
+            out.push_str(&line.verdict_line);
             out.push('\n');
             out.push_str(&v.human());
-        }
-        if let Some(f) = &self.feasibility {
             out.push('\n');
             out.push_str(&f.human());
         }
@@ -221,10 +228,16 @@ impl Request for SimulateRequest {
             Some((set, _, _)) => Some(holds(&skel, self.steps, gait, file.covariance, set)?),
             None => None,
         };
+        let verdict = judged.map(|(_, _, v)| v);
+        let verdict_line = verdict
+            .as_ref()
+            .zip(feasibility.as_ref())
+            .map(|(v, f)| VerdictLine::new(v.feasible, v.level, f));
         let answer = SimulateAnswer {
             summary: SimulateSummary::new(&skel, &ws, &gait),
             feasibility,
-            verdict: judged.map(|(_, _, v)| v),
+            verdict,
+            verdict_line,
         };
         if let (Some(o), Some(dir)) = (out, &folder) {
             o.write("summary.json", super::to_json(&answer)?.as_bytes())?;
@@ -257,7 +270,7 @@ fn wrote(paths: [PathBuf; 2]) -> impl Iterator<Item = String> {
 
 /// The probability that the gait holds: under the covariance of a gait
 /// file that carries one, else as exact.
-fn holds(
+pub(crate) fn holds(
     skel: &crate::Skeleton,
     steps: usize,
     gait: Gait,

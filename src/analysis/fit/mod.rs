@@ -57,6 +57,7 @@ pub use sqp::{FitProgress, FitState, FitStep, BACKOFF};
 use crate::analysis::feasibility::{
     feasible_probability, Feasibility, FeasibilitySettings, GaitUncertainty,
 };
+use crate::analysis::report::VerdictLine;
 use crate::error::{Error, Result};
 use crate::model::kinematics::{EvalOptions, Workspace};
 use crate::model::regions::Limits;
@@ -448,6 +449,14 @@ pub fn fit_track_with(
     if fit.feasible == Some(false) {
         fit.status = FitStatus::Infeasible;
     }
+    let feasibility = match constraint {
+        Some(c) => Some(feasibility(skel, c, settings, &uncertainty)?),
+        None => None,
+    };
+    let verdict_line = match (&feasibility, constraint, fit.feasible) {
+        (Some(f), Some(c), Some(ok)) => Some(VerdictLine::new(ok, c.limits.level, f)),
+        _ => None,
+    };
     let report = FitReport {
         fit,
         unconstrained: constraint.map(|_| unc_sol.solution),
@@ -461,10 +470,8 @@ pub fn fit_track_with(
         starts: free.starts,
         minima: free.minima,
         gait_covariance: GaitCovariance::new(&uncertainty),
-        feasibility: match constraint {
-            Some(c) => Some(feasibility(skel, c, settings, &uncertainty)?),
-            None => None,
-        },
+        feasibility,
+        verdict_line,
     };
     Ok(FitOutcome {
         gait: gait_of(&chosen_x),

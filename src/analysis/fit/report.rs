@@ -7,6 +7,7 @@ use super::{FitStatus, Loss, NX, SHORT_NAMES, UNKNOWN_NAMES};
 use crate::analysis::feasibility::{
     gait_points, Feasibility, FeasibilitySettings, GaitUncertainty,
 };
+use crate::analysis::report::VerdictLine;
 use crate::error::Result;
 use crate::model::gait::Gait;
 use crate::model::regions::Verdict;
@@ -163,6 +164,10 @@ pub struct FitReport {
     /// uncertainty and the regions' failure strains; `null` without
     /// limits.
     pub feasibility: Option<Feasibility>,
+    /// The returned gait's verdict line and its numbers; absent without
+    /// limits.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub verdict_line: Option<VerdictLine>,
 }
 
 /// A gait covariance in file units (degrees for theta_max and delta,
@@ -458,6 +463,10 @@ impl FitOutcome {
             }
         }
         if let Some(f) = &r.feasibility {
+            if let Some(v) = &r.verdict_line {
+                out.push('\n');
+                out.push_str(&v.verdict_line);
+            }
             out.push('\n');
             out.push_str(&f.human());
         }
