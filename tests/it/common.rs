@@ -117,7 +117,9 @@ pub fn copy_tree(from: &Path, to: &Path) {
 
 /// A folder holding `data/skeletons/cownose.csv` and
 /// `data/regions/cownose.toml` as the first wave shipped them: the legacy
-/// skeleton, whose header named its old name and path, under that name. Runs
+/// skeleton, whose header named its old name and path, under that name, and
+/// the regions without the `distribution = "normal"` keys and the header
+/// lines that say why (issue 27; a region without the key is normal). Runs
 /// recorded before the reconstruction (tests/data/envelope_v1) remake in it
 /// byte for byte.
 pub fn first_wave_cownose(name: &str) -> PathBuf {
@@ -135,11 +137,18 @@ pub fn first_wave_cownose(name: &str) -> PathBuf {
         );
     assert_ne!(was, legacy, "the legacy header names its remake path");
     std::fs::write(dir.join("data/skeletons/cownose.csv"), was).expect("skeleton");
-    std::fs::copy(
-        shipped("data/regions/cownose.toml"),
-        dir.join("data/regions/cownose.toml"),
-    )
-    .expect("regions");
+    let regions = std::fs::read_to_string(shipped("data/regions/cownose.toml")).expect("regions");
+    let mut why = false;
+    let first: String = regions
+        .lines()
+        .filter(|l| {
+            why = (why || l.starts_with("# Law: ")) && !l.starts_with("# Strains are");
+            !why && *l != "distribution = \"normal\""
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert!(first.len() < regions.len(), "the regions say their law");
+    std::fs::write(dir.join("data/regions/cownose.toml"), first).expect("regions");
     dir
 }
 

@@ -16,6 +16,7 @@ mod doors_sensitivity;
 mod doors_skeleton;
 mod envelope;
 mod envelope_objective;
+mod failure_law;
 mod failure_map;
 mod feasibility;
 mod findings;

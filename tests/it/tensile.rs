@@ -377,17 +377,24 @@ fn shipped_synthetic_set_statistics_match_an_independent_python_analysis() {
 fn shipped_set_reproduces_the_designed_limits_it_was_drawn_to() {
     // The generator drew each region's failure strains to have exactly the
     // mean and SD of data/regions/*.toml; the curves are noisy and sampled,
-    // so the measured values agree within 0.5% (means) and 1% (SDs).
+    // so the measured sample means and SDs agree within 0.5% (means) and
+    // 1% (SDs). (The region file written holds the fitted law's moments,
+    // checked in failure_law.rs.)
     let dir = temp_dir("tensile-design");
     let (tests, sites) = shipped_sets();
-    run_limits(&tests, &sites, &shipped_outputs(&dir)).expect("analysed");
-    for name in ["cownose", "atlantic"] {
+    let report = run_limits(&tests, &sites, &shipped_outputs(&dir))
+        .expect("analysed")
+        .analysis
+        .report;
+    for (i, name) in ["cownose", "atlantic"].into_iter().enumerate() {
         let made = RegionSet::read(&dir.join(format!("regions_{name}.toml"))).expect("valid");
         let design =
             RegionSet::read(&shipped(&format!("data/regions/{name}.toml"))).expect("valid");
         assert_eq!(made.regions.len(), design.regions.len());
-        for (m, d) in made.regions.iter().zip(&design.regions) {
-            assert_eq!((&m.name, m.n, &m.polygon), (&d.name, d.n, &d.polygon));
+        let stats = &report.species[i].regions;
+        for ((w, m), d) in made.regions.iter().zip(stats).zip(&design.regions) {
+            assert_eq!((&w.name, w.n, &w.polygon), (&d.name, d.n, &d.polygon));
+            assert_eq!((&m.name, m.n), (&d.name, d.n as usize));
             assert!(
                 close(m.mean, d.mean, 5e-3),
                 "{name} {}: {} vs {}",

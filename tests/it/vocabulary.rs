@@ -180,6 +180,18 @@ fn a_fitted_gait_hands_off_to_simulate_maxamp_and_sensitivity() {
             .expect("an object")
             .remove("feasibility")
             .expect("feasibility with --regions");
+        // The verdict line's keys restate `feasibility`'s numbers.
+        for key in [
+            "verdict_line",
+            "feasible_probability",
+            "fails_first_region",
+            "fails_first_probability",
+        ] {
+            v.as_object_mut()
+                .expect("an object")
+                .remove(key)
+                .expect(key);
+        }
         v["feasibility_method"] = f["method"].clone();
         v
     };
