@@ -395,7 +395,13 @@ fn cases(values: &dyn Fn(usize) -> Vec<&'static str>) -> Vec<Case> {
     out
 }
 
-fn run_all(cases: &[Case], dir: &Path) {
+/// Runs every case on two threads through `check`, and fails with every
+/// case whose check found a fault (the file props run their cases so too).
+pub(super) fn run_all<C: Sync>(
+    cases: &[C],
+    dir: &Path,
+    check: impl Fn(&C, &Path, usize) -> Option<String> + Sync,
+) {
     let next = AtomicUsize::new(0);
     let failures = Mutex::new(Vec::new());
     std::thread::scope(|s| {
@@ -459,7 +465,7 @@ fn every_numeric_flag_survives_a_sample_of_hostile_values() {
         !root().join("abc").exists(),
         "a probe wrote into the checkout"
     );
-    run_all(&cases, &dir);
+    run_all(&cases, &dir, check);
 }
 
 #[test]
@@ -467,5 +473,5 @@ fn every_numeric_flag_survives_a_sample_of_hostile_values() {
 fn every_numeric_flag_survives_every_hostile_value() {
     let dir = temp_dir("cli-props-all");
     working_base_lines_run(&dir);
-    run_all(&cases(&|_| HOSTILE.to_vec()), &dir);
+    run_all(&cases(&|_| HOSTILE.to_vec()), &dir, check);
 }

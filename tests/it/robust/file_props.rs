@@ -10,11 +10,9 @@
 //! the rest; the whole matrix is behind `#[ignore]`:
 //! `cargo test --release --test it robust::file_props -- --ignored`.
 
-use super::cli_props::{non_finite_word, run_or_hang, HANG, HOSTILE};
+use super::cli_props::{non_finite_word, run_all, run_or_hang, HANG, HOSTILE};
 use crate::common::{fresh_sandbox, raygait_in, root, temp_dir};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 /// A hostile value as TOML writes it (TOML spells NaN and inf in lower
 /// case; u64::MAX is past TOML's integers, a refusal to test as well).
@@ -89,30 +87,6 @@ fn check(case: &Case, dir: &Path, n: usize) -> Option<String> {
         return say(&format!("not one JSON value:\n{stdout}"));
     }
     None
-}
-
-fn run_all(cases: &[Case], dir: &Path) {
-    let next = AtomicUsize::new(0);
-    let failures = Mutex::new(Vec::new());
-    std::thread::scope(|s| {
-        for _ in 0..2 {
-            s.spawn(|| loop {
-                let n = next.fetch_add(1, Ordering::Relaxed);
-                let Some(case) = cases.get(n) else { break };
-                if let Some(f) = check(case, dir, n) {
-                    failures.lock().expect("failures").push(f);
-                }
-            });
-        }
-    });
-    let failures = failures.into_inner().expect("failures");
-    assert!(
-        failures.is_empty(),
-        "{} of {} cases failed:\n{}",
-        failures.len(),
-        cases.len(),
-        failures.join("\n\n")
-    );
 }
 
 const GAIT_KEYS: [(&str, &str); 5] = [
@@ -291,20 +265,20 @@ fn problem_cases(all: bool) -> Vec<Case> {
 
 #[test]
 fn every_gait_file_key_survives_a_sample_of_hostile_values() {
-    run_all(&gait_cases(false), &temp_dir("file-props-gait"));
+    run_all(&gait_cases(false), &temp_dir("file-props-gait"), check);
 }
 
 #[test]
 fn every_numeric_key_of_the_quick_shipped_problems_survives_a_sample_of_hostile_values() {
     let cases = problem_cases(false);
     assert!(cases.len() >= 20, "{} cases: keys found", cases.len());
-    run_all(&cases, &temp_dir("file-props-problem"));
+    run_all(&cases, &temp_dir("file-props-problem"), check);
 }
 
 #[test]
 #[ignore = "the whole matrix, a few minutes: cargo test --release --test it robust::file_props -- --ignored"]
 fn every_file_key_survives_every_hostile_value() {
     let dir = temp_dir("file-props-all");
-    run_all(&gait_cases(true), &dir);
-    run_all(&problem_cases(true), &dir);
+    run_all(&gait_cases(true), &dir, check);
+    run_all(&problem_cases(true), &dir, check);
 }
