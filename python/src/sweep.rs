@@ -175,9 +175,11 @@ impl Envelope {
     /// shard's), checked as `raygait envelope query` reads it.
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Envelope> {
+        let inner = lib(LibEnvelope::read(&path))?;
+        let notes = lib(inner.check_bindings(&path))?.into_iter();
         Ok(Envelope {
-            inner: lib(LibEnvelope::read(&path))?,
-            notes: Vec::new(),
+            inner,
+            notes: notes.map(|n| format!("warning: {n}")).collect(),
         })
     }
 

@@ -16,7 +16,10 @@
 //!   [`read_checkpoint`] reads it and [`Checkpoint`] appends to it.
 
 use crate::analysis::envelope::{Cell, CellLimit, Envelope, EnvelopeConfig, Shard, Study};
-use crate::error::{Error, InputError, Result};
+use crate::error::{CellFault, Error, InputError, Result};
+use crate::io::skeleton::read_skeleton;
+use crate::model::regions::{Limits, RegionSet};
+use crate::model::skeleton::SkeletonOptions;
 use crate::io::table::{Cell as Field, Table};
 use crate::io::{fnv1a64, write_atomic};
 use std::collections::BTreeMap;
@@ -49,6 +52,19 @@ fn part_error(file: &Path, item: String, reason: impl Into<String>) -> Error {
         InputError::Envelope {
             item: Some(item),
             reason: reason.into(),
+        },
+    )
+}
+
+/// Cell `cell`, at place `n` of the file, cannot be right.
+fn bad_cell(file: &Path, n: usize, cell: &Cell, fault: CellFault) -> Error {
+    Error::input(
+        file,
+        None,
+        InputError::BadCell {
+            index: Some(n),
+            k: cell.k,
+            fault: Box::new(fault),
         },
     )
 }
@@ -191,18 +207,7 @@ impl Envelope {
                     ),
                 ));
             }
-            cell.check(c).map_err(|fault| {
-                let (index, k) = (Some(n), cell.k);
-                Error::input(
-                    file,
-                    None,
-                    InputError::BadCell {
-                        index,
-                        k,
-                        fault: Box::new(fault),
-                    },
-                )
-            })?;
+            cell.check(c).map_err(|fault| bad_cell(file, n, cell, fault))?;
         }
         if let Some(k) = expect.next() {
             return Err(env_error(
@@ -215,6 +220,58 @@ impl Envelope {
             ));
         }
         Ok(())
+    }
+
+    /// Checks every cell's binding link and region against the skeleton
+    /// and region file the envelope was computed from
+    /// ([`Cell::check_binding`]), when they are at hand: each path of the
+    /// config as written (from the working folder) or beside `file`, with
+    /// the checksum the config records. When they are not, nothing is
+    /// refused and the answer is a note saying why the links were not
+    /// checked.
+    pub fn check_bindings(&self, file: &Path) -> Result<Option<String>> {
+        let c = &self.config;
+        let beside = file.parent().unwrap_or(Path::new(""));
+        let find = |named: &str, checksum: &str| -> Option<PathBuf> {
+            [PathBuf::from(named), beside.join(named)]
+                .into_iter()
+                .find(|p| {
+                    p.is_file()
+                        && crate::io::read(p)
+                            .is_ok_and(|b| format!("{:016x}", fnv1a64(&b)) == checksum)
+                })
+        };
+        let skipped = |why: String| {
+            Ok(Some(format!(
+                "the binding links of {} were not checked against their skeleton: {why}",
+                crate::error::clip(&file.display().to_string())
+            )))
+        };
+        let (Some(skel_path), Some(regions_path)) = (
+            find(&c.skeleton, &c.skeleton_checksum),
+            find(&c.regions, &c.regions_checksum),
+        ) else {
+            return skipped(format!(
+                "{} and {} with the recorded checksums are not at hand",
+                crate::error::clip(&c.skeleton),
+                crate::error::clip(&c.regions)
+            ));
+        };
+        let loaded = read_skeleton(&skel_path, SkeletonOptions::default()).and_then(|(skel, _)| {
+            let set = RegionSet::read(&regions_path)?;
+            Ok((Limits::new(&skel, &set, c.level)?, skel))
+        });
+        let Ok((limits, skel)) = loaded else {
+            return skipped(format!(
+                "{} does not read with the default options",
+                crate::error::clip(&c.skeleton)
+            ));
+        };
+        for (n, cell) in self.cells.iter().enumerate() {
+            cell.check_binding(&skel, &limits)
+                .map_err(|fault| bad_cell(file, n, cell, fault))?;
+        }
+        Ok(None)
     }
 
     /// The grid as CSV: `X,Y,theta_max_deg,amplitude_mm,amplitude_per_chord,

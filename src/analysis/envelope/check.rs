@@ -7,6 +7,8 @@ use super::{Cell, CellLimit, EnvelopeConfig, Study};
 use crate::analysis::maxamp::Status;
 use crate::error::CellFault;
 use crate::model::limits::MAX_AMPLITUDE_MM;
+use crate::model::regions::Limits;
+use crate::model::skeleton::Skeleton;
 
 fn limit_name(limit: Option<CellLimit>) -> String {
     match limit {
@@ -159,17 +161,14 @@ impl Cell {
     }
 }
 
-impl Study {
-    /// Checks a cell read back for this study ([`Cell::check`]), and that
-    /// its binding link is a link of the skeleton and its binding region
-    /// that link's region.
-    pub fn check_cell(&self, cell: &Cell) -> Result<(), CellFault> {
-        cell.check(&self.config)?;
-        let Some(link) = cell.binding_link else {
+impl Cell {
+    /// Checks that the binding link (if any) is a link of `skel` and the
+    /// binding region that link's region under `limits`.
+    pub fn check_binding(&self, skel: &Skeleton, limits: &Limits) -> Result<(), CellFault> {
+        let Some(link) = self.binding_link else {
             return Ok(());
         };
-        let index = self
-            .skel
+        let index = skel
             .links()
             .iter()
             .position(|l| l.radial == link.radial && l.joint == link.joint)
@@ -177,14 +176,23 @@ impl Study {
                 radial: link.radial,
                 joint: link.joint,
             })?;
-        let set = self.limits.regions();
-        let expected = &set.regions[self.limits.region_of[index]].name;
-        match &cell.binding_region {
+        let set = limits.regions();
+        let expected = &set.regions[limits.region_of[index]].name;
+        match &self.binding_region {
             Some(found) if found != expected => Err(CellFault::WrongRegion {
                 found: crate::error::clip(found),
                 expected: expected.clone(),
             }),
             _ => Ok(()),
         }
+    }
+}
+
+impl Study {
+    /// Checks a cell read back for this study ([`Cell::check`] and
+    /// [`Cell::check_binding`] on its skeleton and limits).
+    pub fn check_cell(&self, cell: &Cell) -> Result<(), CellFault> {
+        cell.check(&self.config)?;
+        cell.check_binding(&self.skel, &self.limits)
     }
 }

@@ -160,10 +160,11 @@ impl Request for EnvelopeQueryRequest {
         let path = at.input("envelope", given)?;
         let env = Envelope::read(&path)?;
         env.check_whole(&path)?;
+        let notes = env.check_bindings(&path)?.into_iter();
         let answer = self.ask(&env, &path.display().to_string())?;
         Ok(Outcome {
             answer,
-            notes: Vec::new(),
+            notes: notes.map(|n| format!("warning: {n}")).collect(),
         })
     }
 

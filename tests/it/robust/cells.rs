@@ -305,3 +305,72 @@ fn a_forged_amplitude_in_an_envelope_file_is_refused_with_its_cell() {
         assert!(err.contains(&f) && err.contains(says), "{err}");
     }
 }
+
+/// Issue 29, item 9: a binding link the skeleton does not have, or a
+/// binding region that is not its link's, is refused by `envelope query`
+/// (and Python's `Envelope.load`) when the envelope's skeleton and region
+/// file are at hand; when they are not, the query answers and says the
+/// links were not checked.
+#[test]
+fn a_forged_binding_link_or_region_is_refused_when_the_skeleton_is_at_hand() {
+    let dir = temp_dir("cells-forged-link");
+    let (sk, rg) = (
+        dir.join("fin.csv").display().to_string(),
+        dir.join("fin.toml").display().to_string(),
+    );
+    std::fs::copy(shipped("data/skeletons/cownose.csv"), &sk).expect("copy");
+    std::fs::copy(shipped("data/regions/cownose.toml"), &rg).expect("copy");
+    let out = dir.join("env").display().to_string();
+    let sweep = [
+        "envelope", "--skeleton", &sk, "--regions", &rg, "--out", &out, "--x", "nc:0:1:3", "--y",
+        "ns:0:1:2", "--fix", "delta=0.5",
+    ];
+    let (code, _, err) = raygait(&sweep, None);
+    assert_eq!(code, 0, "{err}");
+    let made = dir.join("env/envelope.json");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&made).expect("read")).expect("json");
+    let k = (0..6)
+        .find(|&k| v["cells"][k]["limit"] == "strain")
+        .expect("a cell bound by strain");
+    let region = v["cells"][k]["binding_region"].as_str().expect("region");
+    let query = |p: &Path| {
+        let f = p.display().to_string();
+        raygait(&["envelope", "query", &f, "--nc", "0", "--ns", "0"], None)
+    };
+    let (code, _, err) = query(&made);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("not checked"), "{err}");
+    let forged: [(&str, serde_json::Value, String); 2] = [
+        (
+            "link",
+            serde_json::json!({"binding_link": {"radial": 999, "joint": 999}}),
+            "binding link radial 999, joint 999 is not a link of the skeleton".into(),
+        ),
+        (
+            "region",
+            serde_json::json!({"binding_region": "ZZ"}),
+            format!("binding region `ZZ` is not the region of its link (`{region}`)"),
+        ),
+    ];
+    for (name, patch, says) in forged {
+        let mut f = v.clone();
+        for (key, value) in patch.as_object().expect("patch") {
+            f["cells"][k][key] = value.clone();
+        }
+        let p = dir.join(format!("{name}.json"));
+        std::fs::write(&p, f.to_string()).expect("write");
+        let (code, out, err) = query(&p);
+        assert_eq!((code, out.as_str()), (1, ""), "{name}: {err}");
+        assert!(err.contains(&says) && err.contains(&format!("cells[{k}]")), "{err}");
+    }
+    // Without the skeleton the query answers, and says what it could not check.
+    std::fs::remove_file(&sk).expect("remove");
+    let (code, out, err) = query(&dir.join("link.json"));
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("largest theta_max"), "{out}");
+    assert!(
+        err.contains("binding links") && err.contains("were not checked") && err.contains("fin.csv"),
+        "{err}"
+    );
+}
