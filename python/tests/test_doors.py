@@ -44,6 +44,26 @@ def test_hydro_takes_a_gait_file_and_a_mapping(unshipped, tmp_path):
     assert by_file.to_dict() == by_map.to_dict()
 
 
+def test_a_drag_producing_gait_has_no_efficiency_in_python(unshipped):
+    # A wave running toward the body (Nc = -1) at 5 m/s makes drag: mean
+    # thrust below zero, so the Froude efficiency is None, as the CLI's
+    # JSON has null; at 0.5 m/s the same gait makes thrust, and the
+    # efficiency is thrust * speed / power.
+    skel = rg.Skeleton.from_csv(unshipped)
+    gait = dict(GAIT, nc=-1.0)
+    drag = rg.hydro(skel, gait, speed_m_s=5.0, frequency_hz=1.0).to_dict()
+    assert drag["thrust_n"] < 0.0 < drag["power_w"]
+    assert drag["efficiency"] is None
+    args = ["--theta-max", "1.45", "--nc", "-1", "--ns", "0.2", "--delta", "0.5"]
+    j = cli_json("hydro", "--skeleton", str(unshipped), *args, "--speed", "5",
+                 "--frequency", "1", "--json")
+    assert j["efficiency"] is None and j == drag
+    slow = rg.hydro(skel, gait, speed_m_s=0.5, frequency_hz=1.0).to_dict()
+    assert slow["thrust_n"] > 0.0
+    assert slow["efficiency"] == pytest.approx(slow["thrust_n"] * 0.5 / slow["power_w"],
+                                               rel=1e-14)
+
+
 def test_hydro_refuses_a_bad_flow(unshipped):
     skel = rg.Skeleton.from_csv(unshipped)
     with pytest.raises(rg.Error, match="speed"):

@@ -639,7 +639,7 @@ impl InputError {
         };
         InputError::MissingFile {
             item: item.into(),
-            target: target.display().to_string(),
+            target: crate::error::shown_path(target),
             reason: reason.into(),
         }
     }

@@ -25,8 +25,8 @@ impl Location {
 impl fmt::Display for Location {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.line {
-            Some(l) => write!(f, "{}:{}", self.file.display(), l),
-            None => write!(f, "{}", self.file.display()),
+            Some(l) => write!(f, "{}:{}", super::shown_path(&self.file), l),
+            None => write!(f, "{}", super::shown_path(&self.file)),
         }
     }
 }

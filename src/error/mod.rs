@@ -22,7 +22,7 @@ pub use cell::CellFault;
 pub use input::InputError;
 pub use location::Location;
 pub use polygon::PolygonFault;
-pub use text::{clip, toml_error, CLIP};
+pub use text::{clip, printable, shown_path, toml_error, CLIP, PATH_CLIP};
 
 use std::path::{Path, PathBuf};
 
@@ -31,7 +31,7 @@ use std::path::{Path, PathBuf};
 #[non_exhaustive]
 pub enum Error {
     /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {source}", shown_path(path))]
     Io {
         /// The file.
         path: PathBuf,
@@ -40,7 +40,7 @@ pub enum Error {
     },
     /// An output path cannot be written as asked (a file where a folder
     /// should be, a folder held by another run).
-    #[error("{}: {reason}", path.display())]
+    #[error("{}: {reason}", shown_path(path))]
     Output {
         /// The output file or folder.
         path: PathBuf,
@@ -73,7 +73,7 @@ pub enum Error {
         reason: String,
     },
     /// A figure could not be drawn (plotters or the shipped font failed).
-    #[error("{}: the figure could not be drawn: {reason}", path.display())]
+    #[error("{}: the figure could not be drawn: {reason}", shown_path(path))]
     Plot {
         /// The figure file.
         path: PathBuf,

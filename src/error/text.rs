@@ -28,8 +28,21 @@ pub fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> Error {
                 })
                 .map(|i| i + 1)
         });
+    let json = text
+        .trim_start_matches('\u{feff}')
+        .trim_start()
+        .starts_with('{');
     let what = unknown.map_or_else(
-        || InputError::toml(clip(msg)),
+        || {
+            if json {
+                InputError::toml(format!(
+                    "this looks like JSON, and the file is read as TOML (`key = value` lines, docs/reference-formats.md): {}",
+                    clip(msg)
+                ))
+            } else {
+                InputError::toml(clip(msg))
+            }
+        },
         |(key, rest)| InputError::UnknownKey {
             key: clip(key),
             allowed: rest
@@ -55,6 +68,42 @@ pub fn clip(s: &str) -> String {
         shown
     }
 }
+
+/// `s` with its control characters escaped (`\u{1b}`, `\n`), so a title
+/// or name from a file cannot drive the terminal; other characters,
+/// quotes included, as they are.
+pub fn printable(s: &str) -> String {
+    s.chars()
+        .flat_map(|c| {
+            let escaped: Vec<char> = if c.is_control() {
+                c.escape_default().collect()
+            } else {
+                vec![c]
+            };
+            escaped
+        })
+        .collect()
+}
+
+/// A path as a message shows it: whole up to [`PATH_CLIP`] characters,
+/// else its start, its length and its file name, so that a path of any
+/// length names the file without flooding the terminal.
+pub fn shown_path(path: &Path) -> String {
+    let text = path.display().to_string();
+    let n = text.chars().count();
+    if n <= PATH_CLIP {
+        return text;
+    }
+    let start: String = text.chars().take(PATH_CLIP / 2).collect();
+    let name = path
+        .file_name()
+        .map(|f| clip(&f.to_string_lossy()))
+        .unwrap_or_default();
+    format!("{start}... ({n} characters, file name {name})")
+}
+
+/// Characters of a path a message shows whole (see [`shown_path`]).
+pub const PATH_CLIP: usize = 1024;
 
 /// Characters of input text a message echoes (see [`clip`]).
 pub const CLIP: usize = 80;

@@ -18,10 +18,10 @@
 use crate::analysis::envelope::{Cell, CellLimit, Envelope, EnvelopeConfig, Shard, Study};
 use crate::error::{CellFault, Error, InputError, Result};
 use crate::io::skeleton::read_skeleton;
-use crate::model::regions::{Limits, RegionSet};
-use crate::model::skeleton::SkeletonOptions;
 use crate::io::table::{Cell as Field, Table};
 use crate::io::{fnv1a64, write_atomic};
+use crate::model::regions::{Limits, RegionSet};
+use crate::model::skeleton::SkeletonOptions;
 use std::collections::BTreeMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -207,7 +207,8 @@ impl Envelope {
                     ),
                 ));
             }
-            cell.check(c).map_err(|fault| bad_cell(file, n, cell, fault))?;
+            cell.check(c)
+                .map_err(|fault| bad_cell(file, n, cell, fault))?;
         }
         if let Some(k) = expect.next() {
             return Err(env_error(

@@ -215,7 +215,43 @@ fn document(text: &str, path: &Path) -> Result<Value> {
             })?;
         Ok(doc)
     } else {
-        toml::from_str(text).map_err(|e| crate::error::toml_error(text, path, &e))
+        let doc: toml::Value =
+            toml::from_str(text).map_err(|e| crate::error::toml_error(text, path, &e))?;
+        if let Some((key, v)) = non_finite(&doc, "") {
+            let line = text
+                .lines()
+                .position(|l| {
+                    let last = key.rsplit('.').next().unwrap_or(&key);
+                    let value = l
+                        .trim_start()
+                        .strip_prefix(last)
+                        .and_then(|r| r.split_once('='));
+                    value.is_some_and(|(_, v)| v.contains("nan") || v.contains("inf"))
+                })
+                .map(|i| i + 1);
+            let reason = format!("`{key}` is {v}, not a finite number");
+            return Err(Error::input(path, line, InputError::other(None, reason)));
+        }
+        serde_json::to_value(doc)
+            .map_err(|e| Error::input(path, None, InputError::other(None, e.to_string())))
+    }
+}
+
+/// The first float of `v` that is not finite, with its dotted key (under
+/// `at`): TOML has `nan` and `inf`, which JSON values cannot hold.
+fn non_finite(v: &toml::Value, at: &str) -> Option<(String, f64)> {
+    let join = |k: &str| {
+        if at.is_empty() {
+            k.to_string()
+        } else {
+            format!("{at}.{k}")
+        }
+    };
+    match v {
+        toml::Value::Float(x) if !x.is_finite() => Some((at.to_string(), *x)),
+        toml::Value::Table(t) => t.iter().find_map(|(k, v)| non_finite(v, &join(k))),
+        toml::Value::Array(a) => a.iter().find_map(|v| non_finite(v, at)),
+        _ => None,
     }
 }
 

@@ -128,7 +128,10 @@ fn replace_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     };
     create_folder(&dir)?;
     let name = path.file_name().ok_or_else(|| {
-        Error::setting("output", format!("`{}` is not a file path", path.display()))
+        Error::setting(
+            "output",
+            format!("`{}` is not a file path", crate::error::shown_path(path)),
+        )
     })?;
     let name = name.to_string_lossy();
     outputs::remove_stray(&dir, &format!(".{name}."), ".tmp");

@@ -410,3 +410,30 @@ fn carry_over(from: &Path, to: &Path, given: &Path) -> Result<()> {
     }
     Ok(())
 }
+
+/// Refuses an output folder `dir` named in the problem file `problem` that
+/// is empty, or is the problem's own folder or one that holds it: a run
+/// would write its set among (or over) the problem's own inputs.
+pub(crate) fn check_problem_output(problem: &Path, dir: &Path) -> Result<()> {
+    let refuse = |why: &str| {
+        Err(Error::input(
+            problem,
+            None,
+            crate::error::InputError::other(Some("output_dir".into()), why.to_string()),
+        ))
+    };
+    if dir.as_os_str().is_empty() {
+        return refuse("is empty: name a folder for the results, such as \"out/NAME\"");
+    }
+    let folder = problem.parent().filter(|p| !p.as_os_str().is_empty());
+    let here = std::fs::canonicalize(folder.unwrap_or(Path::new(".")));
+    let there = std::fs::canonicalize(dir);
+    if let (Ok(here), Ok(there)) = (here, there) {
+        if here.starts_with(&there) {
+            return refuse(
+                "is the problem's own folder, or holds it: name a folder of its own for the results, such as \"out/NAME\"",
+            );
+        }
+    }
+    Ok(())
+}

@@ -4,7 +4,7 @@
 //! SD, n). The parser keeps each value's line and
 //! hands the set to the model's one validation (`RegionSet::check`).
 
-use crate::error::{toml_error, Error, InputError, Result};
+use crate::error::{clip, toml_error, Error, InputError, Result};
 use crate::model::regions::{Distribution, Region, RegionLines, RegionSet};
 use serde::Deserialize;
 use std::path::Path;
@@ -24,7 +24,7 @@ struct RawSet {
 #[serde(deny_unknown_fields)]
 struct RawRegion {
     name: Spanned<String>,
-    polygon: Spanned<Vec<[f64; 2]>>,
+    polygon: Spanned<Vec<Vec<f64>>>,
     #[serde(default)]
     distribution: Option<Spanned<Distribution>>,
     mean: Spanned<f64>,
@@ -58,6 +58,27 @@ impl RegionSet {
                 n: at(r.n.span()),
             })
             .collect();
+        for (r, l) in raw.region.iter().zip(&lines) {
+            if let Some((k, v)) = r
+                .polygon
+                .get_ref()
+                .iter()
+                .enumerate()
+                .find(|(_, v)| v.len() != 2)
+            {
+                let reason = format!(
+                    "vertex {} has {} numbers: a vertex is [u, v], the planform is flat",
+                    k + 1,
+                    v.len()
+                );
+                let item = Some(format!("region `{}` polygon", clip(r.name.get_ref())));
+                return Err(Error::input(
+                    file,
+                    l.polygon,
+                    InputError::other(item, reason),
+                ));
+            }
+        }
         let set = RegionSet {
             species: raw.species,
             regions: raw
@@ -65,7 +86,12 @@ impl RegionSet {
                 .into_iter()
                 .map(|r| Region {
                     name: r.name.into_inner(),
-                    polygon: r.polygon.into_inner(),
+                    polygon: r
+                        .polygon
+                        .into_inner()
+                        .iter()
+                        .map(|v| [v[0], v[1]])
+                        .collect(),
                     distribution: r.distribution.map(Spanned::into_inner).unwrap_or_default(),
                     mean: r.mean.into_inner(),
                     sd: r.sd.into_inner(),

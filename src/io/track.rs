@@ -352,6 +352,18 @@ fn dlc_individual(
                 ))
             }
         }
+    } else if let Some(i) = &opts.individual {
+        return Err(Error::input(
+            file,
+            Some(rows[0].0),
+            InputError::other(
+                Some("individual".into()),
+                format!(
+                    "`{}` was asked for, but this is a single-animal file (3 header rows, no `individuals` row): remove `individual`",
+                    crate::error::clip(i)
+                ),
+            ),
+        ));
     } else {
         String::new()
     })
@@ -391,6 +403,15 @@ fn dlc_map(h: &DlcHeader, individual: &str, file: &Path, opts: &DlcOptions) -> R
         )
     };
     let reference = match &opts.rest {
+        RestPlane::Reference(p) if opts.stations.contains_key(p) => {
+            return Err(Error::setting(
+                "reference",
+                format!(
+                    "`{}` is also a station: the rest plane must be a body part that does not flap (a point on the body), else that station reads 0 in every frame",
+                    crate::error::clip(p)
+                ),
+            ))
+        }
         RestPlane::Reference(p) => Some(find(p).ok_or_else(|| missing(p))?),
         RestPlane::Fixed(_) => None,
     };

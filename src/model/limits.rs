@@ -72,8 +72,15 @@ pub const FLOW_DENSITY_KG_M3: [f64; 2] = [0.01, 30_000.0];
 /// shipped records: 18 to 44 mm), so a value outside is a unit typed
 /// wrong (µm or m given as mm).
 pub const GAUGE_LENGTH_MM: [f64; 2] = [1.0, 500.0];
+/// Period of a gait (s), `[min, max]`: given to a fit (`--period`, or the
+/// bounds of a fitted one) or to a synthetic track. A millisecond beat is
+/// beyond any fin and video; ten thousand seconds is no swimming.
+pub const GAIT_PERIOD_S: [f64; 2] = [1e-3, 1e4];
 /// Period of a synthetic track (s), `[min, max]`.
-pub const TRACK_PERIOD_S: [f64; 2] = [1e-3, 1e4];
+pub const TRACK_PERIOD_S: [f64; 2] = GAIT_PERIOD_S;
+/// Frame rate of a DeepLabCut track (frames per second), `[min, max]`:
+/// a frame a quarter hour to a million frames a second.
+pub const TRACK_FPS: [f64; 2] = [1e-3, 1e6];
 /// Cycles a synthetic track spans, `[min, max]`.
 pub const TRACK_CYCLES: [f64; 2] = [1e-2, 1e4];
 /// Noise SD of a synthetic track, as a fraction of the clean
@@ -101,7 +108,18 @@ pub(crate) fn range_reason(v: f64, [lo, hi]: [f64; 2], unit: &str) -> String {
     } else {
         format!(" {unit}")
     };
+    let (v, lo, hi) = (short(v), short(lo), short(hi));
     format!("{v} is outside {lo}{unit} to {hi}{unit} (see docs/reference-exit-codes.md#limits-of-the-inputs)")
+}
+
+/// `v` as a message shows it: in exponent form when it is tiny or huge
+/// (`5e-324`, not 324 digits).
+pub(crate) fn short(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 // End of the issue 29 block.
@@ -123,6 +141,11 @@ pub(crate) const MAX_NOISE_FRACTION: f64 = 10.0;
 /// not computed, whatever its skeleton.
 pub const MAX_AMPLITUDE_MM: f64 =
     2.0 * MAX_JOINTS as f64 * 3.464_101_615_137_754_6 * MAX_COORDINATE_MM;
+
+/// A fin smaller than this across (mm, the larger of span and chord) is
+/// read with a warning: the table is likely in metres or centimetres.
+/// The smallest batoid fin is centimetres across; a robot fin too.
+pub const SMALL_FIN_MM: f64 = 5.0;
 
 // End of the issue 29 (hostile) block.
 

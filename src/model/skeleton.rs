@@ -188,6 +188,16 @@ impl Skeleton {
             .map(|r| r.iter().map(|j| (j.position, j.line)).collect())
             .collect();
         let skel = Self::build(&chains, file)?;
+        let size = skel.span().max(skel.chord());
+        if size < crate::model::limits::SMALL_FIN_MM {
+            warnings.push(format!(
+                "{}: the fin is {} mm across (span {:.4} mm, chord {:.4} mm): coordinates are read in mm; if the table is in metres or centimetres, scale it by 1000 or 10",
+                file.display(),
+                crate::model::limits::short(size),
+                skel.span(),
+                skel.chord()
+            ));
+        }
         if let Some(c) = skel.first_crossing() {
             let line = radials[c.radial - 1][c.segment].line;
             let what = InputError::CrossingRadials {

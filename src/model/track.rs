@@ -15,6 +15,7 @@
 //! `crate::io::track`; synthetic tracks come from `crate::synth::track`.
 
 use crate::error::{Error, InputError, Result};
+use crate::model::limits::{check_range, TRACK_FPS, TRACK_PX_PER_MM};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -90,6 +91,38 @@ impl Track {
                 (lo.min(s.z_mm), hi.max(s.z_mm))
             });
         hi - lo
+    }
+
+    /// The track with its samples of likelihood below `cutoff` masked: a
+    /// tidy track's likelihood column, cut as a DeepLabCut file's is.
+    /// Refused when the track has no likelihoods, or leaves a station
+    /// without samples.
+    pub fn with_cutoff(mut self, cutoff: f64) -> Result<Track> {
+        check_range("likelihood_cutoff", cutoff, [0.0, 1.0], "")?;
+        if !self.has_likelihood {
+            return Err(Error::setting(
+                "likelihood_cutoff",
+                format!(
+                    "{} has no likelihood column (`t,station,z,likelihood`): there is nothing to cut",
+                    crate::error::shown_path(&self.source)
+                ),
+            ));
+        }
+        for s in self.samples.iter().filter(|s| s.likelihood < cutoff) {
+            self.masked[s.station] += 1;
+        }
+        self.samples.retain(|s| s.likelihood >= cutoff);
+        let usable = self.usable();
+        if let Some(i) = usable.iter().position(|&n| n == 0) {
+            return Err(Error::input(
+                &self.source,
+                None,
+                InputError::NoUsableSamples {
+                    station: self.labels[i].clone(),
+                },
+            ));
+        }
+        Ok(self)
     }
 
     /// Usable samples per station.
@@ -375,14 +408,8 @@ impl DlcConfig {
         let px_per_mm = self
             .px_per_mm
             .ok_or_else(|| need("px_per_mm", "--px-per-mm"))?;
-        for (item, v) in [("fps", fps), ("px_per_mm", px_per_mm)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::setting(
-                    item,
-                    format!("{v} must be a positive number"),
-                ));
-            }
-        }
+        check_range("fps", fps, TRACK_FPS, "")?;
+        check_range("px_per_mm", px_per_mm, TRACK_PX_PER_MM, "")?;
         let likelihood_cutoff = self.likelihood_cutoff.unwrap_or(0.6);
         if !(0.0..=1.0).contains(&likelihood_cutoff) {
             return Err(Error::setting(

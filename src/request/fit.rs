@@ -11,7 +11,6 @@ use crate::analysis::fit::{
     FitStatus, Loss,
 };
 use crate::error::{Error, Result};
-use crate::io::track::read_track;
 use crate::io::OutputSet;
 use crate::solvers::progress::OnProgress;
 use serde::{Deserialize, Serialize};
@@ -183,8 +182,7 @@ impl FitRequest {
             (Some(t), _) => (t.clone(), "the track".to_string()),
             (None, Some(p)) => {
                 let path = at.input("track", p)?;
-                let dlc = self.dlc.resolve(at)?;
-                (read_track(&path, dlc.as_ref())?, path.display().to_string())
+                (self.dlc.read(at, &path)?, path.display().to_string())
             }
             (None, None) => return Err(Error::setting("track", "name the track file")),
         };
@@ -194,7 +192,7 @@ impl FitRequest {
             Some(set) => Some(self.limits.limits(&skel, &set)?),
             None => None,
         };
-        let folder = at.output_dir(&self.report.out);
+        let folder = at.output_dir(&self.report.out)?;
         let out = folder.as_deref().map(OutputSet::open).transpose()?;
         if let Some(o) = &out {
             notes.extend(o.warning_lines());

@@ -276,7 +276,7 @@ where
             .collect();
         let oracle = default_oracle(&spec.gait, spec.samples);
         let (output, base_gait) = (spec.output, spec.gait.into());
-        let folder = at.output_dir(&self.report.out);
+        let folder = at.output_dir(&self.report.out)?;
         let out = folder.as_deref().map(OutputSet::open).transpose()?;
         let model = FinModel::new(spec, &factors, Some(oracle.as_ref()))?;
         let answer = GlobalAnswer {

@@ -109,7 +109,7 @@ impl Request for LimitsRequest {
         };
         let tests = entries("tests", &self.tests)?;
         let sites = entries("sites", &self.sites)?;
-        let folder = at.output_dir(&self.output_dir);
+        let folder = at.output_dir(&self.output_dir)?;
         let regions = match &folder {
             Some(d) => d.join(&self.out_file),
             None => at.resolve(&self.out_file),

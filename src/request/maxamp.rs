@@ -397,7 +397,7 @@ impl Request for MaxampRequest {
             steps: self.steps,
             ..MaxAmpSettings::default()
         };
-        let folder = at.output_dir(&self.report.out);
+        let folder = at.output_dir(&self.report.out)?;
         let out = folder.as_deref().map(OutputSet::open).transpose()?;
         if let Some(o) = &out {
             notes.extend(o.warning_lines());

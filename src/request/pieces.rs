@@ -303,9 +303,13 @@ pub struct Report {
 }
 
 impl Report {
-    /// The title to show: none when it is absent or empty.
-    pub fn shown_title(&self) -> Option<&str> {
-        self.title.as_deref().filter(|t| !t.is_empty())
+    /// The title to show (control characters escaped): none when it is
+    /// absent or empty.
+    pub fn shown_title(&self) -> Option<String> {
+        self.title
+            .as_deref()
+            .filter(|t| !t.is_empty())
+            .map(crate::error::printable)
     }
 }
 
@@ -419,7 +423,8 @@ pub struct DlcSpec {
     /// Frame rate (frames per second); t = frame / fps.
     #[arg(long)]
     pub fps: Option<f64>,
-    /// Samples with a likelihood below this are masked (default 0.6).
+    /// Samples with a likelihood below this are masked (DeepLabCut: default
+    /// 0.6; a tidy track with a likelihood column: none masked unless given).
     #[arg(long)]
     pub likelihood_cutoff: Option<f64>,
     /// Body part whose vertical coordinate is the rest plane in each frame.
@@ -434,10 +439,30 @@ pub struct DlcSpec {
 }
 
 impl DlcSpec {
-    /// The merged, resolved DeepLabCut options, when any was given.
+    /// Reads the track at `path` (resolved at `at`) with these options: a
+    /// DeepLabCut file with its options, or a tidy one, whose likelihood
+    /// column a lone `likelihood_cutoff` applies to.
+    pub fn read(&self, at: &Place, path: &Path) -> Result<crate::model::track::Track> {
+        match self.tidy_cutoff() {
+            Some(cutoff) => crate::io::track::read_track(path, None)?.with_cutoff(cutoff),
+            None => crate::io::track::read_track(path, self.resolve(at)?.as_ref()),
+        }
+    }
+
+    /// The cutoff alone, when it is the only option given (a tidy track's).
+    fn tidy_cutoff(&self) -> Option<f64> {
+        let alone = DlcSpec {
+            likelihood_cutoff: self.likelihood_cutoff,
+            ..DlcSpec::default()
+        };
+        self.likelihood_cutoff.filter(|_| *self == alone)
+    }
+
+    /// The merged, resolved DeepLabCut options, when any was given (a
+    /// lone likelihood cutoff is a tidy track's, see [`DlcSpec::read`]).
     pub fn resolve(&self, at: &Place) -> Result<Option<crate::model::track::DlcOptions>> {
         use crate::model::track::DlcConfig;
-        if *self == DlcSpec::default() {
+        if *self == DlcSpec::default() || self.tidy_cutoff().is_some() {
             return Ok(None);
         }
         let base = match &self.dlc_config {

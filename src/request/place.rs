@@ -169,7 +169,7 @@ impl Place {
                 None,
                 InputError::MissingFile {
                     item: item.into(),
-                    target: full.display().to_string(),
+                    target: crate::error::shown_path(&full),
                     reason: reason.into(),
                 },
             )),
@@ -179,9 +179,14 @@ impl Place {
 
     /// The report folder: `out` if given; else, for a problem file,
     /// `out/<stem>`; else none.
-    pub fn output_dir(&self, out: &Option<PathBuf>) -> Option<PathBuf> {
-        match (out, &self.file) {
-            (Some(d), _) => Some(self.resolve(d)),
+    /// A problem file's folder may not be its own (or one that holds it).
+    pub fn output_dir(&self, out: &Option<PathBuf>) -> Result<Option<PathBuf>> {
+        Ok(match (out, &self.file) {
+            (Some(d), Some(f)) => {
+                crate::io::outputs::check_problem_output(f, &self.resolve(d))?;
+                Some(self.resolve(d))
+            }
+            (Some(d), None) => Some(self.resolve(d)),
             (None, Some(f)) => Some(
                 PathBuf::from("out").join(
                     f.file_stem()
@@ -189,6 +194,6 @@ impl Place {
                 ),
             ),
             (None, None) => None,
-        }
+        })
     }
 }

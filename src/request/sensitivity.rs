@@ -209,7 +209,7 @@ impl Request for LocalRequest {
             regions.as_ref().map(|set| (set, self.limits.level)),
             Some(oracle.as_ref()),
         )?;
-        if let Some(dir) = at.output_dir(&self.report.out) {
+        if let Some(dir) = at.output_dir(&self.report.out)? {
             notes.extend(write_local(&skel, &answer, &dir)?);
         }
         Ok(Outcome { answer, notes })

@@ -160,7 +160,7 @@ impl Request for SimulateRequest {
         let (skel, mut notes) = at.skeleton(&self.fin)?;
         let file = self.gait.load(at)?;
         let gait = Gait::from(file.gait);
-        let folder = at.output_dir(&self.report.out);
+        let folder = at.output_dir(&self.report.out)?;
         let out = folder.as_deref().map(OutputSet::open).transpose()?;
         if let Some(o) = &out {
             notes.extend(o.warning_lines());

@@ -22,16 +22,20 @@ impl ProblemFile {
         }
     }
 
-    /// The output folder: `output_dir` if given, else `out/<stem>`.
-    pub fn output_dir(&self, given: &Option<PathBuf>) -> PathBuf {
-        match given {
-            Some(d) => self.resolve(d),
+    /// The output folder: `output_dir` if given, else `out/<stem>`; never
+    /// the problem's own folder, nor one that holds it.
+    pub fn output_dir(&self, given: &Option<PathBuf>) -> Result<PathBuf> {
+        Ok(match given {
+            Some(d) => {
+                crate::io::outputs::check_problem_output(&self.path, &self.resolve(d))?;
+                self.resolve(d)
+            }
             None => PathBuf::from("out").join(
                 self.path
                     .file_stem()
                     .map_or_else(|| "problem".into(), |s| s.to_string_lossy().into_owned()),
             ),
-        }
+        })
     }
 
     /// A file named in the problem under key `item`, which must exist.

@@ -635,7 +635,7 @@ pub(crate) fn run_findings(
     file: &ProblemFile,
     p: &FindingsProblem,
 ) -> Result<(FindingsReport, Vec<String>)> {
-    let dir = file.output_dir(&p.report.out);
+    let dir = file.output_dir(&p.report.out)?;
     let out = OutputSet::open(&dir)?;
     let report = evaluate_findings(file, p)?;
     out.write("findings.json", json(&report)?.as_bytes())?;
@@ -643,7 +643,7 @@ pub(crate) fn run_findings(
     out.write("findings.md", md.as_bytes())?;
     let mut lines = out.warning_lines();
     out.commit()?;
-    lines.extend(p.report.shown_title().map(str::to_string));
+    lines.extend(p.report.shown_title());
     let held = report.findings.iter().filter(|f| f.holds).count();
     lines.push(md);
     lines.push(format!("{held} of {} findings hold", report.findings.len()));

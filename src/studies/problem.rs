@@ -256,7 +256,7 @@ fn run_transplant(
         )
     })?;
     let regions = lp.file.existing("regions", regions)?;
-    let dir = lp.file.output_dir(&p.report.out);
+    let dir = lp.file.output_dir(&p.report.out)?;
     let oracle = crate::request::sensitivity::default_oracle(&p.part1.into(), p.steps);
     let (_, lines) = crate::studies::transplant::run_transplant(
         p,
@@ -299,7 +299,7 @@ fn title_of<R: Request>(r: &R) -> Option<String> {
         .get("title")?
         .as_str()
         .filter(|t| !t.is_empty())
-        .map(str::to_string)
+        .map(crate::error::printable)
 }
 
 fn request_json<R: Request>(lp: &LoadedProblem, r: &R) -> Result<(String, Vec<String>)> {

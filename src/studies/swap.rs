@@ -223,11 +223,11 @@ impl SwapProblem {
 /// Runs a swap study; returns the lines to show the user.
 pub(crate) fn run_swap(lp: &ProblemFile, p: &SwapProblem) -> Result<Vec<String>> {
     p.check(lp)?;
-    let dir = lp.output_dir(&p.report.out);
+    let dir = lp.output_dir(&p.report.out)?;
     let out = OutputSet::open(&dir)?;
     let mut lines = Vec::new();
     lines.extend(out.warning_lines());
-    lines.extend(p.report.shown_title().map(str::to_string));
+    lines.extend(p.report.shown_title());
     let mut rows = Vec::new();
     let mut maps = Vec::new();
     let mut specimens = String::new();

@@ -661,7 +661,7 @@ fn sweep_plot(rep: &TransplantReport) -> Option<LinePlot> {
 fn transplant_lines(rep: &TransplantReport, p: &TransplantProblem, dir: &Path) -> Vec<String> {
     let t = &rep.transplant;
     let mut lines = Vec::new();
-    lines.extend(p.report.shown_title().map(str::to_string));
+    lines.extend(p.report.shown_title());
     lines.push(format!(
         "transplant: R = {} (target {}), S = {}, {} links, span {:.3} mm (target {:.3}), chord {:.3} mm (target {:.3})",
         rep.radials,

@@ -235,7 +235,7 @@ fn swap_takes_the_shared_pieces_keys() {
         panic!("kind is swap")
     };
     assert_eq!(p.report.out, Some("elsewhere".into()));
-    assert_eq!(p.report.shown_title(), Some("T"));
+    assert_eq!(p.report.shown_title(), Some("T".to_string()));
     assert_eq!(p.limits.level, 1.5);
     let Problem::Swap(p) = read(problem_text(20, "")).expect("parses").problem else {
         panic!("kind is swap")

@@ -5,7 +5,7 @@
 
 use super::{screen, CiMethod, Constraint, FitSettings, MIN_CYCLES, NX, UNKNOWN_NAMES};
 use crate::error::{Error, Result};
-use crate::model::limits::MIN_BOOT;
+use crate::model::limits::{check_range, GAIT_PERIOD_S, MIN_BOOT};
 use crate::model::skeleton::Skeleton;
 use crate::model::track::Track;
 
@@ -36,7 +36,8 @@ pub(super) fn to_file(j: usize, v: f64) -> f64 {
 
 /// Refuses settings no fit can start from: zero starts, iterations or
 /// strain samples, likelihood weights without a likelihood column, a loss
-/// scale that is not a positive number, limits of another skeleton.
+/// scale that is not a positive number, limits of another skeleton, a
+/// track that does not move.
 pub(super) fn check(
     skel: &Skeleton,
     track: &Track,
@@ -47,6 +48,16 @@ pub(super) fn check(
         return Err(Error::setting(
             "starts/max_iters/strain_samples",
             "each must be at least 1",
+        ));
+    }
+    if track.peak_to_peak() <= 0.0 {
+        return Err(Error::input(
+            &track.source,
+            None,
+            crate::error::InputError::other(
+                None,
+                "every sample has the same z: the edge does not move, so there is no gait to fit (and no error relative to its peak-to-peak)",
+            ),
         ));
     }
     if settings.likelihood_weights && !track.has_likelihood {
@@ -109,7 +120,10 @@ impl Setup {
                 ));
             }
             if let Some(v) = settings.fix.get(j) {
-                if !v.is_finite() || (j == 5 && v <= 0.0) {
+                if j == 5 {
+                    check_range("period", v, GAIT_PERIOD_S, "s")?;
+                }
+                if !v.is_finite() {
                     return Err(Error::setting(
                         UNKNOWN_NAMES[j],
                         format!("fixed value {v} is not valid"),
@@ -163,6 +177,10 @@ impl Setup {
                     UNKNOWN_NAMES[j],
                     "bounds beyond +/-90 degrees are outside the model",
                 ));
+            }
+            if j == 5 {
+                check_range("period", lo, GAIT_PERIOD_S, "s")?;
+                check_range("period", hi, GAIT_PERIOD_S, "s")?;
             }
             lower[j] = lo;
             upper[j] = hi;

@@ -224,8 +224,8 @@ pub(super) fn solution(
     model.eval(x, &mut r, Some(&mut jac))?;
     let cost = sqp::loss_cost(&r, &model.weight, spec.loss, spec.c);
     let rmse_mm = (r.iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt() * model.chord;
-    let pp = ctx.track.peak_to_peak();
-    let nrmse = if pp > 0.0 { rmse_mm / pp } else { f64::NAN };
+    // A track that does not move is refused before any fit (setup::check).
+    let nrmse = rmse_mm / ctx.track.peak_to_peak();
     let mut ws = Workspace::uniform(ctx.skel, ctx.strain_samples, EvalOptions::default())?;
     evaluate(ctx.skel, &mut ws, &strain_gait(x))?;
     let peak_strain = ws.max_peak_strain();

@@ -235,13 +235,19 @@ pub struct HydroWorkspace {
 impl HydroWorkspace {
     /// Strips and scratch for `skel` under `settings`.
     pub fn new(skel: &Skeleton, settings: HydroSettings) -> Result<HydroWorkspace> {
-        let n = settings.steps;
-        if settings.harmonics == 0 || settings.harmonics >= n.div_ceil(2) {
+        let (n, m) = (settings.steps, settings.harmonics);
+        if m == 0 {
             return Err(Error::setting(
                 "harmonics",
+                "0: the estimate needs at least the first harmonic",
+            ));
+        }
+        if m >= n.div_ceil(2) {
+            return Err(Error::setting(
+                "steps",
                 format!(
-                    "{} harmonics need 1 <= harmonics and 2*harmonics < steps ({n})",
-                    settings.harmonics
+                    "{n} steps per cycle resolve fewer than {m} harmonics: give at least {} steps, or fewer harmonics",
+                    2 * m + 1
                 ),
             ));
         }

@@ -121,12 +121,22 @@ impl SobolSettings {
     }
 }
 
-/// Refuses fewer than 2 base samples, or more than the limit.
+/// Refuses fewer than 2 base samples, more than the limit, or a count
+/// that is not a power of two (the Sobol' sequence is balanced only over
+/// the first 2^m points).
 fn check_samples(n: usize) -> Result<()> {
     if n < 2 {
         return Err(Error::setting("samples", "at least 2 base samples"));
     }
-    limits::check_count("samples", n, limits::MAX_SAMPLES)
+    limits::check_count("samples", n, limits::MAX_SAMPLES)?;
+    if !n.is_power_of_two() {
+        let (lo, hi) = (n.next_power_of_two() / 2, n.next_power_of_two());
+        return Err(Error::setting(
+            "samples",
+            format!("{n} is not a power of two: the Sobol' sequence is balanced over 2^m points; give {lo} or {hi}"),
+        ));
+    }
+    Ok(())
 }
 
 /// First-order and total index of one factor, with intervals.

@@ -388,7 +388,7 @@ impl EnvelopeRequest {
     ) -> Result<Outcome<EnvelopeAnswer>> {
         let (study, mut notes) = self.study(at)?;
         let shard = self.shard()?;
-        let answer = match at.output_dir(&self.report.out) {
+        let answer = match at.output_dir(&self.report.out)? {
             Some(dir) => {
                 let outcome = sweep::run(&study, &dir, shard, self.threads, progress, go_on)?;
                 notes.extend(outcome.notes.iter().map(|n| format!("note: {n}")));

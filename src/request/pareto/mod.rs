@@ -121,7 +121,7 @@ impl Request for ParetoRequest {
             ));
         }
         let report = report::report(&model, &limits, front, self.steps)?;
-        if let Some(dir) = at.output_dir(&self.report.out) {
+        if let Some(dir) = at.output_dir(&self.report.out)? {
             let subject = self
                 .fin
                 .skeleton

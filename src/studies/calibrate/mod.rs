@@ -672,7 +672,7 @@ pub(crate) fn run_calibrate(
     p: &CalibrateProblem,
     progress: OnProgress<'_>,
 ) -> Result<Vec<String>> {
-    let dir = file.output_dir(&p.report.out);
+    let dir = file.output_dir(&p.report.out)?;
     let report = evaluate_calibration(file, p, progress)?;
     let out = OutputSet::open(&dir)?;
     out.write("calibrate.json", json(&report)?.as_bytes())?;
@@ -686,8 +686,7 @@ pub(crate) fn run_calibrate(
         title: p
             .report
             .shown_title()
-            .unwrap_or("Robustness of the findings")
-            .into(),
+            .unwrap_or_else(|| "Robustness of the findings".into()),
         subtitle: format!(
             "fraction of {} sampled anatomies in which each finding holds (blue: calibration, orange: held out), +-1 binomial SE",
             report.robustness.first().map_or(0, |r| r.evaluated)
@@ -707,7 +706,7 @@ pub(crate) fn run_calibrate(
     save(&fig, &out.path("robustness"), (900, 140 + 34 * rows))?;
     let mut lines = out.warning_lines();
     out.commit()?;
-    lines.extend(p.report.shown_title().map(str::to_string));
+    lines.extend(p.report.shown_title());
     lines.push(md);
     lines.push(format!("wrote {}", dir.display()));
     Ok(lines)

@@ -727,7 +727,7 @@ pub(crate) fn run_coverage(
     p: &CoverageProblem,
     progress: OnProgress<'_>,
 ) -> Result<Vec<String>> {
-    let dir = file.output_dir(&p.report.out);
+    let dir = file.output_dir(&p.report.out)?;
     let (report, mut lines) = evaluate_coverage(file, p, progress)?;
     let out = OutputSet::open(&dir)?;
     out.write("coverage.json", json(&report)?.as_bytes())?;
@@ -737,7 +737,7 @@ pub(crate) fn run_coverage(
     out.write("coverage.md", md.as_bytes())?;
     lines.extend(out.warning_lines());
     out.commit()?;
-    lines.extend(p.report.shown_title().map(str::to_string));
+    lines.extend(p.report.shown_title());
     lines.push(md);
     lines.push(format!("wrote {}", dir.display()));
     Ok(lines)

@@ -322,8 +322,19 @@ fn a_forged_binding_link_or_region_is_refused_when_the_skeleton_is_at_hand() {
     std::fs::copy(shipped("data/regions/cownose.toml"), &rg).expect("copy");
     let out = dir.join("env").display().to_string();
     let sweep = [
-        "envelope", "--skeleton", &sk, "--regions", &rg, "--out", &out, "--x", "nc:0:1:3", "--y",
-        "ns:0:1:2", "--fix", "delta=0.5",
+        "envelope",
+        "--skeleton",
+        &sk,
+        "--regions",
+        &rg,
+        "--out",
+        &out,
+        "--x",
+        "nc:0:1:3",
+        "--y",
+        "ns:0:1:2",
+        "--fix",
+        "delta=0.5",
     ];
     let (code, _, err) = raygait(&sweep, None);
     assert_eq!(code, 0, "{err}");
@@ -362,7 +373,10 @@ fn a_forged_binding_link_or_region_is_refused_when_the_skeleton_is_at_hand() {
         std::fs::write(&p, f.to_string()).expect("write");
         let (code, out, err) = query(&p);
         assert_eq!((code, out.as_str()), (1, ""), "{name}: {err}");
-        assert!(err.contains(&says) && err.contains(&format!("cells[{k}]")), "{err}");
+        assert!(
+            err.contains(&says) && err.contains(&format!("cells[{k}]")),
+            "{err}"
+        );
     }
     // Without the skeleton the query answers, and says what it could not check.
     std::fs::remove_file(&sk).expect("remove");
@@ -370,7 +384,9 @@ fn a_forged_binding_link_or_region_is_refused_when_the_skeleton_is_at_hand() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("largest theta_max"), "{out}");
     assert!(
-        err.contains("binding links") && err.contains("were not checked") && err.contains("fin.csv"),
+        err.contains("binding links")
+            && err.contains("were not checked")
+            && err.contains("fin.csv"),
         "{err}"
     );
 }

@@ -14,6 +14,7 @@ mod inputs;
 mod limits;
 mod messages;
 mod outputs;
+mod plain;
 mod verdicts;
 
 use crate::common::{killed_at_byte, killed_by_the_size_limit, raygait_in, shipped, temp_dir};
