@@ -1,13 +1,14 @@
 //! Forward model on the shipped cownose skeleton, 100 samples per cycle.
 use criterion::{criterion_group, criterion_main, Criterion};
 use raygait::io::skeleton::read_skeleton;
-use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
+use raygait::model::kinematics::{evaluate, EvalOptions, SimdPath, Workspace};
 use raygait::model::skeleton::SkeletonOptions;
 use raygait::Gait;
 use std::hint::black_box;
 use std::path::Path;
 
 fn bench(c: &mut Criterion) {
+    println!("kinematics kernel path: {}", SimdPath::detect().name());
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/skeletons/cownose.csv");
     let (skel, _) = read_skeleton(&path, SkeletonOptions::default()).expect("shipped skeleton");
     let gait = Gait::from_degrees(1.45, 0.2, 0.2, 0.5, 0.0);

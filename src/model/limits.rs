@@ -142,7 +142,7 @@ pub(crate) fn check_count(item: &str, n: usize, max: usize) -> Result<()> {
 /// the product of huge counts cannot wrap) when that is more than
 /// [`MAX_JOB_BYTES`] or than the memory the machine has available.
 pub fn check_memory(item: &str, bytes: u128) -> Result<()> {
-    let budget = available_memory().map_or(MAX_JOB_BYTES, |a| a.min(MAX_JOB_BYTES));
+    let budget = memory_budget();
     if bytes > budget as u128 {
         return Err(Error::setting(
             item,
@@ -154,6 +154,16 @@ pub fn check_memory(item: &str, bytes: u128) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// The smaller of [`MAX_JOB_BYTES`] and the machine's available memory,
+/// read once per process, at its first check: the budget refuses counts no
+/// machine could hold (a typo, an attack), so the first reading stands for
+/// the process's jobs, and workspaces rebuilt or resized in a fit's inner
+/// loop never reread `/proc/meminfo`.
+fn memory_budget() -> u64 {
+    static BUDGET: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *BUDGET.get_or_init(|| available_memory().map_or(MAX_JOB_BYTES, |a| a.min(MAX_JOB_BYTES)))
 }
 
 /// The machine's available memory (Linux `MemAvailable`), if known.

@@ -95,6 +95,8 @@ pub struct TrackModel {
     pub(crate) data: Vec<f64>,
     /// Sample weights (likelihood, or 1).
     pub(crate) weight: Vec<f64>,
+    /// Scratch for the sample phases t/T of the current period.
+    phases: Vec<f64>,
     ws: Option<(f64, Workspace)>,
 }
 
@@ -124,6 +126,7 @@ impl TrackModel {
                     }
                 })
                 .collect(),
+            phases: Vec::with_capacity(track.times.len()),
             ws: None,
         })
     }
@@ -140,16 +143,26 @@ impl TrackModel {
 
     /// Residuals `r` (length [`TrackModel::len`], units of the chord) and,
     /// when asked, the Jacobian `jac` (len x 6, row-major) at `x`, T > 0.
-    /// Rebuilds the workspace when T changed.
+    /// Resamples the workspace ([`Workspace::set_phases`]) when T changed.
     pub fn eval(&mut self, x: &[f64; NX], r: &mut [f64], jac: Option<&mut [f64]>) -> Result<()> {
         let period = x[5];
         if self.ws.as_ref().is_none_or(|(p, _)| *p != period) {
-            let phases: Vec<f64> = self.times.iter().map(|t| t / period).collect();
-            let opts = EvalOptions {
-                derivatives: true,
-                record: false,
-            };
-            self.ws = Some((period, Workspace::with_phases(&self.margin, &phases, opts)?));
+            self.phases.clear();
+            self.phases.extend(self.times.iter().map(|t| t / period));
+            match &mut self.ws {
+                Some((p, ws)) => {
+                    ws.set_phases(&self.phases)?;
+                    *p = period;
+                }
+                None => {
+                    let opts = EvalOptions {
+                        derivatives: true,
+                        record: false,
+                    };
+                    let ws = Workspace::with_phases(&self.margin, &self.phases, opts)?;
+                    self.ws = Some((period, ws));
+                }
+            }
         }
         let (_, ws) = self
             .ws

@@ -8,25 +8,56 @@ use std::array;
 use std::f64::consts::TAU;
 use std::ops::{Mul, Range, Sub};
 
-pub(super) fn run(ws: &mut Workspace, gait: &Gait) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        let fma = std::arch::is_x86_feature_detected!("fma");
-        if fma
-            && std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512dq")
+/// The vector path [`run`] takes on this CPU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SimdPath {
+    /// 8 lanes: AVX-512F/DQ and FMA.
+    Avx512,
+    /// 4 lanes: AVX2 and FMA.
+    Avx2,
+    /// 2 lanes, the baseline instruction set of the build.
+    Portable,
+}
+
+impl SimdPath {
+    /// The path of this CPU (detected at run time).
+    pub fn detect() -> SimdPath {
+        #[cfg(target_arch = "x86_64")]
         {
-            // SAFETY: the CPU supports AVX-512F/DQ and FMA, checked just above.
-            unsafe { run_avx512(ws, gait) };
-            return;
+            let fma = std::arch::is_x86_feature_detected!("fma");
+            if fma
+                && std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+            {
+                return SimdPath::Avx512;
+            }
+            if fma && std::arch::is_x86_feature_detected!("avx2") {
+                return SimdPath::Avx2;
+            }
         }
-        if fma && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 and FMA, checked just above.
-            unsafe { run_avx2(ws, gait) };
-            return;
+        SimdPath::Portable
+    }
+
+    /// Its name, as benches print it.
+    pub fn name(self) -> &'static str {
+        match self {
+            SimdPath::Avx512 => "avx512f+fma, 8 lanes",
+            SimdPath::Avx2 => "avx2+fma, 4 lanes",
+            SimdPath::Portable => "portable, 2 lanes",
         }
     }
-    run_lanes::<2>(ws, gait);
+}
+
+pub(super) fn run(ws: &mut Workspace, gait: &Gait) {
+    match SimdPath::detect() {
+        // SAFETY: detect() saw AVX-512F/DQ and FMA on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        SimdPath::Avx512 => unsafe { run_avx512(ws, gait) },
+        // SAFETY: detect() saw AVX2 and FMA on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        SimdPath::Avx2 => unsafe { run_avx2(ws, gait) },
+        _ => run_lanes::<2>(ws, gait),
+    }
 }
 
 // The same code compiled with wider vectors and hardware FMA. `sin_cos`
@@ -122,15 +153,32 @@ fn run_lanes<const W: usize>(ws: &mut Workspace, gait: &Gait) {
         .zip(&ws.ang.shift)
         .take_while(|(a, s)| a.abs() + s.abs() < SMALL)
         .count();
-    if ws.opts.record {
-        positions::<W, true>(ws, small);
-    } else {
-        positions::<W, false>(ws, small);
+    // The derivative pass of radial r - 1 needs the peaks of its links to
+    // radial r, so it follows the first pass of radial r; it reads the
+    // sines and cosines that pass kept (two radials' worth, in turn).
+    let der = ws.opts.derivatives;
+    for r in 0..ws.radials {
+        if ws.opts.record {
+            positions::<W, true>(ws, small, r);
+        } else {
+            positions::<W, false>(ws, small, r);
+        }
+        if der && r > 0 {
+            derivatives::<W>(ws, gait, r - 1);
+        }
     }
-    if ws.opts.derivatives {
-        derivatives::<W>(ws, gait, small);
+    if der {
+        derivatives::<W>(ws, gait, ws.radials - 1);
         link_gradients(ws, gait);
     }
+}
+
+/// Where the first pass keeps sin and cos of theta of W samples of row
+/// `s` from sample `k0` of radial `r`, for the derivative pass: in two
+/// slots, radial r in slot r % 2, each block's rows side by side.
+#[inline(always)]
+fn trig_at<const W: usize>(rows: usize, np: usize, r: usize, k0: usize, s: usize) -> usize {
+    ((r % 2) * np + k0) * rows * 2 + s * 2 * W
 }
 
 /// The gait's per-row, per-cell and per-sample angles.
@@ -273,6 +321,9 @@ struct Block<'a, const W: usize> {
     /// The links to the previous radial: first cell and 1/rest^2.
     left: usize,
     inv2: &'a [f64],
+    /// sin and cos of theta per row (see [`trig_at`]), or empty when no
+    /// derivative pass follows.
+    trig: &'a mut [f64],
     rec: Recorder<'a>,
 }
 
@@ -320,20 +371,33 @@ impl<const W: usize> Block<'_, W> {
         let at = self.lane_at[W * lo..W * hi].chunks_exact_mut(W);
         let rows = c.iter(range).zip(stash).zip(peak.zip(at));
         for (s, ((cell, st), (pk, at))) in (lo..hi).zip(rows) {
-            cell.advance::<W, SMALL_ARGS>(self.cw, self.sw, p);
+            let trig = cell.advance::<W, SMALL_ARGS>(self.cw, self.sw, p);
+            keep(self.trig, s, trig);
             let dx = p[0] - V::load(&st[..W]);
             let dy = p[1] - V::load(&st[W..2 * W]);
             let dz = p[2] - V::load(&st[2 * W..]);
             let d2 = dx.mul_add(dx, dy.mul_add(dy, dz * dz));
             let (old, first) = (V::<W>::load(pk), V::<W>::load(at));
             // Lane-wise select instead of f64::max, whose NaN rule blocks
-            // vectorization; the values are finite.
+            // vectorization; the values are finite. The first sample moves
+            // by an addition, not a select: a select of the loaded value,
+            // stored back, becomes a masked store (vmaskmovpd), which on
+            // AMD Zen costs over ten times a plain one and took half of
+            // the AVX2 kernel's time. Sample indices are small integers,
+            // so first + (k - first) is k exactly. AVX-512's masked stores
+            // are fast, so its 8 lanes keep the select they were measured
+            // with.
             let k = self.k;
             V::<W>(array::from_fn(|l| {
-                if d2.0[l] > old.0[l] {
-                    k.0[l]
+                let up = d2.0[l] > old.0[l];
+                if W == 8 {
+                    if up {
+                        k.0[l]
+                    } else {
+                        first.0[l]
+                    }
                 } else {
-                    first.0[l]
+                    first.0[l] + if up { k.0[l] - first.0[l] } else { 0.0 }
                 }
             }))
             .store(at);
@@ -366,7 +430,8 @@ impl<const W: usize> Block<'_, W> {
         let (lo, hi) = (range.start, range.end);
         let stash = self.stash[3 * W * lo..3 * W * hi].chunks_exact_mut(3 * W);
         for (s, (cell, st)) in (lo..hi).zip(c.iter(range).zip(stash)) {
-            cell.advance::<W, SMALL_ARGS>(self.cw, self.sw, p);
+            let trig = cell.advance::<W, SMALL_ARGS>(self.cw, self.sw, p);
+            keep(self.trig, s, trig);
             p[0].store(&mut st[..W]);
             p[1].store(&mut st[W..2 * W]);
             p[2].store(&mut st[2 * W..]);
@@ -377,9 +442,19 @@ impl<const W: usize> Block<'_, W> {
     }
 }
 
-/// Positions, margin z and link peaks (first pass).
+/// Keeps row `s`'s sin and cos of theta in its block's `trig` (empty
+/// when no derivative pass follows).
 #[inline(always)]
-fn positions<const W: usize, const REC: bool>(ws: &mut Workspace, small: usize) {
+fn keep<const W: usize>(trig: &mut [f64], s: usize, (st, ct): (V<W>, V<W>)) {
+    if !trig.is_empty() {
+        st.store(&mut trig[2 * W * s..]);
+        ct.store(&mut trig[2 * W * s + W..]);
+    }
+}
+
+/// Positions, margin z and link peaks of radial `r` (first pass).
+#[inline(always)]
+fn positions<const W: usize, const REC: bool>(ws: &mut Workspace, small: usize, r: usize) {
     let Workspace {
         radials: r_n,
         rows: s_n,
@@ -393,62 +468,68 @@ fn positions<const W: usize, const REC: bool>(ws: &mut Workspace, small: usize) 
         ref mut margin_z,
         ref mut rec_pos,
         ref mut rec_strain,
+        ref mut trig,
         ref phases,
         ..
     } = *ws;
     let np = grid.tau.len();
-    for r in 0..r_n {
-        let c = Cells::of(grid, ang, s_n, r);
-        let n = grid.segs[r];
-        // Links to the previous radial: rows 0..nl, cells left + s.
-        let (nl, left) = if r > 0 {
-            (n.min(grid.segs[r - 1]), (r - 1) * s_n)
+    let c = Cells::of(grid, ang, s_n, r);
+    let n = grid.segs[r];
+    // Links to the previous radial: rows 0..nl, cells left + s.
+    let (nl, left) = if r > 0 {
+        (n.min(grid.segs[r - 1]), (r - 1) * s_n)
+    } else {
+        (0, 0)
+    };
+    let inv2 = &grid.inv_rest2[left..left + nl];
+    lane_peak[..nl * W].fill(f64::NEG_INFINITY);
+    lane_at[..nl * W].fill(0.0);
+    let (f1, f2) = (small.min(nl), small.clamp(nl, n));
+    for k0 in (0..np).step_by(W) {
+        let keep = if trig.is_empty() {
+            0..0
         } else {
-            (0, 0)
+            let t0 = trig_at::<W>(s_n, np, r, k0, 0);
+            t0..t0 + 2 * W * s_n
         };
-        let inv2 = &grid.inv_rest2[left..left + nl];
-        lane_peak[..nl * W].fill(f64::NEG_INFINITY);
-        lane_at[..nl * W].fill(0.0);
-        let (f1, f2) = (small.min(nl), small.clamp(nl, n));
-        for k0 in (0..np).step_by(W) {
-            let mut b = Block::<W> {
-                cw: V::load(&ang.cw[k0..]),
-                sw: V::load(&ang.sw[k0..]),
-                k: V(array::from_fn(|l| (k0 + l) as f64)),
-                stash: &mut stash[k0 * s_n * 3..(k0 + W) * s_n * 3],
-                lane_peak: &mut lane_peak[..nl * W],
-                lane_at: &mut lane_at[..nl * W],
-                left,
-                inv2,
-                rec: Recorder {
-                    pos: rec_pos,
-                    strain: rec_strain,
-                    radials: r_n,
-                    rows: s_n,
-                    r,
-                    k0,
-                    live: W.min(phases.len().saturating_sub(k0)),
-                },
-            };
-            let mut p = [V::splat(grid.x0[r]), V::splat(grid.y0[r]), V::splat(0.0)];
-            if REC {
-                b.rec.joint(0, &p);
-            }
-            b.linked_rows::<true, REC>(&c, 0..f1, &mut p);
-            b.linked_rows::<false, REC>(&c, f1..nl, &mut p);
-            b.free_rows::<true, REC>(&c, nl..f2, &mut p);
-            b.free_rows::<false, REC>(&c, f2..n, &mut p);
-            p[2].store(&mut margin_z[r * np + k0..]);
+        let mut b = Block::<W> {
+            cw: V::load(&ang.cw[k0..]),
+            sw: V::load(&ang.sw[k0..]),
+            k: V(array::from_fn(|l| (k0 + l) as f64)),
+            stash: &mut stash[k0 * s_n * 3..(k0 + W) * s_n * 3],
+            lane_peak: &mut lane_peak[..nl * W],
+            lane_at: &mut lane_at[..nl * W],
+            left,
+            inv2,
+            trig: &mut trig[keep],
+            rec: Recorder {
+                pos: rec_pos,
+                strain: rec_strain,
+                radials: r_n,
+                rows: s_n,
+                r,
+                k0,
+                live: W.min(phases.len().saturating_sub(k0)),
+            },
+        };
+        let mut p = [V::splat(grid.x0[r]), V::splat(grid.y0[r]), V::splat(0.0)];
+        if REC {
+            b.rec.joint(0, &p);
         }
-        for s in 0..nl {
-            let (pk, at) = (&lane_peak[s * W..(s + 1) * W], &lane_at[s * W..(s + 1) * W]);
-            let best = pk.iter().fold(f64::NEG_INFINITY, |m, &q| q.max(m));
-            let first = (0..W)
-                .filter(|&l| pk[l] == best)
-                .fold(f64::INFINITY, |m, l| m.min(at[l]));
-            peak[left + s] = (best * inv2[s]).sqrt() - 1.0;
-            peak_at[s_n + left + s] = first as usize;
-        }
+        b.linked_rows::<true, REC>(&c, 0..f1, &mut p);
+        b.linked_rows::<false, REC>(&c, f1..nl, &mut p);
+        b.free_rows::<true, REC>(&c, nl..f2, &mut p);
+        b.free_rows::<false, REC>(&c, f2..n, &mut p);
+        p[2].store(&mut margin_z[r * np + k0..]);
+    }
+    for s in 0..nl {
+        let (pk, at) = (&lane_peak[s * W..(s + 1) * W], &lane_at[s * W..(s + 1) * W]);
+        let best = pk.iter().fold(f64::NEG_INFINITY, |m, &q| q.max(m));
+        let first = (0..W)
+            .filter(|&l| pk[l] == best)
+            .fold(f64::INFINITY, |m, l| m.min(at[l]));
+        peak[left + s] = (best * inv2[s]).sqrt() - 1.0;
+        peak_at[s_n + left + s] = first as usize;
     }
 }
 
@@ -488,23 +569,29 @@ impl<const W: usize> Chain<W> {
         }
     }
 
+    /// Rows `range`, with sin and cos of theta from the first pass
+    /// (`trig`, this block's, see [`trig_at`]).
     #[inline(always)]
-    fn rows<const SMALL_ARGS: bool>(
+    fn rows(
         &mut self,
         c: &Cells,
         range: Range<usize>,
-        cw: V<W>,
-        sw: V<W>,
+        (cw, sw): (V<W>, V<W>),
+        trig: &[f64],
         e: &mut Ends,
     ) {
         let sides = e.on_left[range.clone()]
             .iter()
             .zip(&e.on_right[range.clone()]);
-        for (s, (cell, (&kl, &kr))) in range.clone().zip(c.iter(range).zip(sides)) {
+        let kept = trig.chunks_exact(2 * W);
+        for (s, ((cell, t), (&kl, &kr))) in range.clone().zip(c.iter(range).zip(kept).zip(sides)) {
             let (sa, ca) = (V::splat(cell.sa), V::splat(cell.ca));
             let u = V::splat(-cell.ca).mul_add(sw, sa * cw);
             let v = ca.mul_add(cw, sa * sw);
-            let (st, ct) = cell.advance::<W, SMALL_ARGS>(cw, sw, &mut self.p);
+            let (st, ct) = (V::<W>::load(t), V::<W>::load(&t[W..]));
+            self.p[0] = V::splat(cell.lsb).mul_add(ct, self.p[0]);
+            self.p[1] = V::splat(cell.lcb).mul_add(ct, self.p[1]);
+            self.p[2] = V::splat(cell.len).mul_add(st, self.p[2]);
             let s1 = V::splat(cell.s1);
             let (su, sv) = (s1 * u, s1 * v);
             let w = [su, sv, s1 * sv, s1];
@@ -546,46 +633,43 @@ fn factors(theta_max: f64, kr: f64, rows: usize) -> [f64; N_PARAMS] {
     ]
 }
 
-/// Derivatives of margin z, and each link end's state at the link's peak
-/// sample (second pass).
+/// Derivatives of margin z of radial `r`, and each link end's state at
+/// the link's peak sample (second pass).
 #[inline(always)]
-fn derivatives<const W: usize>(ws: &mut Workspace, gait: &Gait, small: usize) {
+fn derivatives<const W: usize>(ws: &mut Workspace, gait: &Gait, r: usize) {
     let Workspace {
-        radials: r_n,
         rows: s_n,
         ref grid,
         ref ang,
         ref mut ext,
         ref peak_at,
         ref mut dmargin,
+        ref trig,
         ..
     } = *ws;
     let np = grid.tau.len();
-    for r in 0..r_n {
-        let c = Cells::of(grid, ang, s_n, r);
-        let n = grid.segs[r];
-        let f = factors(gait.theta_max, grid.kr[r], s_n);
-        let split = small.min(n);
-        for k0 in (0..np).step_by(W) {
-            let (cw, sw) = (V::<W>::load(&ang.cw[k0..]), V::<W>::load(&ang.sw[k0..]));
-            let mut ch = Chain {
-                p: [V::splat(grid.x0[r]), V::splat(grid.y0[r]), V::splat(0.0)],
-                d: [[V::splat(0.0); 4]; 3],
-            };
-            let mut e = Ends {
-                on_left: &peak_at[r * s_n..r * s_n + n],
-                on_right: &peak_at[(r + 1) * s_n..(r + 1) * s_n + n],
-                k0,
-                left0: if r > 0 { grid.link0[r - 1] } else { 0 },
-                right0: grid.link0[r],
-                ext,
-            };
-            ch.rows::<true>(&c, 0..split, cw, sw, &mut e);
-            ch.rows::<false>(&c, split..n, cw, sw, &mut e);
-            for p in 0..N_PARAMS {
-                let dz = V::splat(f[p]) * ch.d[2][SUM_OF[p]];
-                dz.store(&mut dmargin[(r * N_PARAMS + p) * np + k0..]);
-            }
+    let c = Cells::of(grid, ang, s_n, r);
+    let n = grid.segs[r];
+    let f = factors(gait.theta_max, grid.kr[r], s_n);
+    for k0 in (0..np).step_by(W) {
+        let (cw, sw) = (V::<W>::load(&ang.cw[k0..]), V::<W>::load(&ang.sw[k0..]));
+        let mut ch = Chain {
+            p: [V::splat(grid.x0[r]), V::splat(grid.y0[r]), V::splat(0.0)],
+            d: [[V::splat(0.0); 4]; 3],
+        };
+        let mut e = Ends {
+            on_left: &peak_at[r * s_n..r * s_n + n],
+            on_right: &peak_at[(r + 1) * s_n..(r + 1) * s_n + n],
+            k0,
+            left0: if r > 0 { grid.link0[r - 1] } else { 0 },
+            right0: grid.link0[r],
+            ext,
+        };
+        let t0 = trig_at::<W>(s_n, np, r, k0, 0);
+        ch.rows(&c, 0..n, (cw, sw), &trig[t0..t0 + 2 * W * n], &mut e);
+        for p in 0..N_PARAMS {
+            let dz = V::splat(f[p]) * ch.d[2][SUM_OF[p]];
+            dz.store(&mut dmargin[(r * N_PARAMS + p) * np + k0..]);
         }
     }
 }
@@ -609,3 +693,6 @@ fn link_gradients(ws: &mut Workspace, gait: &Gait) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;

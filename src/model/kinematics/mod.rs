@@ -88,6 +88,9 @@ pub struct Workspace {
     dmargin: Vec<f64>,
     /// Per link.
     dpeak: Vec<f64>,
+    /// First pass to derivative pass: sin and cos of every row's theta at
+    /// every sample, for two radials (empty without derivatives).
+    trig: Vec<f64>,
     rec_pos: Vec<[f64; 3]>,
     rec_strain: Vec<f64>,
 }
@@ -144,13 +147,7 @@ impl Workspace {
     /// A workspace sampling the given phases (cycles, any finite values);
     /// refused as [`Workspace::uniform`] is.
     pub fn with_phases(skel: &Skeleton, phases: &[f64], opts: EvalOptions) -> Result<Workspace> {
-        if phases.is_empty() || phases.iter().any(|p| !p.is_finite()) {
-            return Err(Error::setting(
-                "phases",
-                "need at least one sample and every phase finite",
-            ));
-        }
-        limits::check_count("phases", phases.len(), limits::MAX_STEPS)?;
+        check_phases(phases)?;
         limits::check_memory("phases", Workspace::bytes(skel, phases.len(), opts))?;
         let (r_n, s_n) = (skel.radials(), skel.max_segments());
         let cells = r_n * s_n;
@@ -176,14 +173,12 @@ impl Workspace {
             inv_rest[i] = 1.0 / l.rest_length;
         }
         let inv_rest2 = inv_rest.iter().map(|v| v * v).collect();
-        let n = phases.len();
-        let np = n.div_ceil(PAD) * PAD;
         let segs: Vec<usize> = (1..=r_n).map(|r| skel.segments(r)).collect();
         let link0 = (0..r_n)
             .map(|r| link_cell.partition_point(|&i| i < r * s_n))
             .collect();
         let grid = Grid {
-            tau: (0..np).map(|k| phases[k.min(n - 1)]).collect(),
+            tau: Vec::new(),
             link0,
             segs,
             x0: (1..=r_n).map(|r| skel.rest_joint(r, 0).x).collect(),
@@ -203,32 +198,73 @@ impl Workspace {
             ca: vec![0.0; cells],
             asa: vec![0.0; cells],
             aca: vec![0.0; cells],
-            sw: vec![0.0; np],
-            cw: vec![0.0; np],
+            sw: Vec::new(),
+            cw: Vec::new(),
         };
         let d = opts.derivatives;
-        let rec = opts.record;
         let links = link_cell.len();
-        Ok(Workspace {
+        let mut ws = Workspace {
             radials: r_n,
             rows: s_n,
             opts,
-            phases: phases.to_vec(),
+            phases: Vec::new(),
             link_cell,
             grid,
             ang,
-            stash: vec![0.0; np * s_n * 3],
+            stash: Vec::new(),
             lane_peak: vec![0.0; s_n * PAD],
             lane_at: vec![0.0; s_n * PAD],
             ext: vec![0.0; if d { links * 2 * EXT } else { 0 }],
             peak: vec![0.0; cells],
             peak_at: vec![usize::MAX; cells + s_n],
-            margin_z: vec![0.0; r_n * np],
-            dmargin: vec![0.0; if d { r_n * N_PARAMS * np } else { 0 }],
+            margin_z: Vec::new(),
+            dmargin: Vec::new(),
             dpeak: vec![0.0; if d { links * N_PARAMS } else { 0 }],
-            rec_pos: vec![[0.0; 3]; if rec { n * (s_n + 1) * r_n } else { 0 }],
-            rec_strain: vec![0.0; if rec { n * cells } else { 0 }],
-        })
+            trig: Vec::new(),
+            rec_pos: Vec::new(),
+            rec_strain: Vec::new(),
+        };
+        ws.resize(phases);
+        Ok(ws)
+    }
+
+    /// Samples `phases` (cycles, any finite values) from now on, keeping
+    /// the skeleton's arrays and the capacity of the per-sample ones: a
+    /// fit whose period moves, or a sweep whose sample count changes,
+    /// allocates only when the count grows beyond any it had. Refused as
+    /// [`Workspace::with_phases`] is; the memory is checked only when the
+    /// arrays must grow.
+    pub fn set_phases(&mut self, phases: &[f64]) -> Result<()> {
+        check_phases(phases)?;
+        if phases.len() > self.phases.capacity() {
+            let bytes = sample_bytes(self.radials, self.rows, phases.len(), self.opts);
+            limits::check_memory("phases", bytes)?;
+        }
+        self.resize(phases);
+        Ok(())
+    }
+
+    /// Sizes the per-sample arrays for `phases` (checked) and copies them.
+    fn resize(&mut self, phases: &[f64]) {
+        let (n, np) = (phases.len(), padded(phases.len()));
+        let (r_n, s_n) = (self.radials, self.rows);
+        self.phases.clear();
+        self.phases.extend_from_slice(phases);
+        self.grid.tau.clear();
+        self.grid.tau.extend((0..np).map(|k| phases[k.min(n - 1)]));
+        self.ang.sw.resize(np, 0.0);
+        self.ang.cw.resize(np, 0.0);
+        self.stash.resize(np * s_n * 3, 0.0);
+        self.margin_z.resize(r_n * np, 0.0);
+        let d = self.opts.derivatives;
+        self.dmargin
+            .resize(if d { r_n * N_PARAMS * np } else { 0 }, 0.0);
+        self.trig.resize(if d { 2 * 2 * np * s_n } else { 0 }, 0.0);
+        let rec = self.opts.record;
+        self.rec_pos
+            .resize(if rec { n * (s_n + 1) * r_n } else { 0 }, [0.0; 3]);
+        self.rec_strain
+            .resize(if rec { n * r_n * s_n } else { 0 }, 0.0);
     }
 
     /// The bytes the arrays of a workspace of `n` samples on `skel` take
@@ -237,14 +273,10 @@ impl Workspace {
     pub fn bytes(skel: &Skeleton, n: usize, opts: EvalOptions) -> u128 {
         let (r, s) = (skel.radials() as u128, skel.max_segments() as u128);
         let links = skel.links().len() as u128;
-        let (n, np) = (n as u128, n.div_ceil(PAD) as u128 * PAD as u128);
-        let (d, rec) = (u128::from(opts.derivatives), u128::from(opts.record));
-        let cells = r * s;
-        let per_cell = 12 * cells + 4 * s + 2 * links + 3 * r;
-        let per_sample = n + 3 * np + np * s * 3 + r * np * (1 + d * N_PARAMS as u128);
+        let d = u128::from(opts.derivatives);
+        let per_cell = 12 * r * s + 4 * s + 2 * links + 3 * r;
         let derivative = d * links * (2 * EXT as u128 + N_PARAMS as u128);
-        let record = rec * n * ((s + 1) * r * 3 + cells);
-        8 * (per_cell + per_sample + derivative + record)
+        8 * (per_cell + derivative) + sample_bytes(skel.radials(), skel.max_segments(), n, opts)
     }
 
     /// Number of samples per evaluation.
@@ -383,6 +415,34 @@ impl Workspace {
     }
 }
 
+/// Refuses an empty sampling, a non-finite phase, or more than
+/// [`limits::MAX_STEPS`] samples.
+fn check_phases(phases: &[f64]) -> Result<()> {
+    if phases.is_empty() || phases.iter().any(|p| !p.is_finite()) {
+        return Err(Error::setting(
+            "phases",
+            "need at least one sample and every phase finite",
+        ));
+    }
+    limits::check_count("phases", phases.len(), limits::MAX_STEPS)
+}
+
+/// The bytes of the per-sample arrays of a workspace of `n` samples on
+/// `radials` x `rows` cells.
+fn sample_bytes(radials: usize, rows: usize, n: usize, opts: EvalOptions) -> u128 {
+    let (r, s) = (radials as u128, rows as u128);
+    let (n, np) = (n as u128, padded(n as usize) as u128);
+    let (d, rec) = (u128::from(opts.derivatives), u128::from(opts.record));
+    let per_sample = n + 3 * np + np * s * 3 + r * np * (1 + d * N_PARAMS as u128) + d * 4 * np * s;
+    let record = rec * n * ((s + 1) * r * 3 + r * s);
+    8 * (per_sample + record)
+}
+
+/// `n` samples padded to a multiple of [`PAD`].
+fn padded(n: usize) -> usize {
+    n.div_ceil(PAD) * PAD
+}
+
 /// Checked access to a workspace's per-sample record (see
 /// [`Workspace::recording`]).
 #[derive(Debug, Clone, Copy)]
@@ -513,6 +573,7 @@ impl Workspace {
 
 mod kernel;
 use kernel::run;
+pub use kernel::SimdPath;
 
 ///
 /// Station c in [0, 1] sits at rest y = y_min + c*C. The margin joints
