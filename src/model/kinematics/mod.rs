@@ -58,8 +58,10 @@ pub struct EvalOptions {
 
 /// Scratch and results of one gait evaluation on one skeleton.
 ///
-/// Built once per (skeleton, sampling, options); [`evaluate`] then
-/// allocates nothing. Each thread of a sweep owns its workspace.
+/// Built once per (skeleton, options); [`evaluate`] then allocates
+/// nothing, and [`Workspace::set_phases`] changes the sampling in place
+/// (allocating only to grow beyond any sample count it had). Each thread
+/// of a sweep owns its workspace.
 #[derive(Debug, Clone)]
 pub struct Workspace {
     radials: usize,

@@ -3,31 +3,57 @@
 //! shipped skeletons and on synthesized ones.
 
 use super::{run_lanes, SimdPath};
-use crate::io::skeleton::read_skeleton;
 use crate::model::gait::Gait;
 use crate::model::kinematics::{EvalOptions, Workspace};
-use crate::model::skeleton::{Skeleton, SkeletonOptions};
-use crate::synth::skeleton::{generate, SynthParams};
+use crate::model::skeleton::Skeleton;
+use nalgebra::Point3;
 use std::f64::consts::TAU;
 use std::path::Path;
 
-fn skeletons() -> Vec<(String, Skeleton)> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/skeletons");
-    let mut out: Vec<(String, Skeleton)> = ["cownose", "atlantic", "legacy_cownose"]
-        .iter()
-        .map(|n| {
-            let path = root.join(format!("{n}.csv"));
-            let (skel, _) = read_skeleton(&path, SkeletonOptions::default()).expect("shipped");
-            (n.to_string(), skel)
+/// The joints of a shipped skeleton file, by radial (read here, not by
+/// `io`, which sits above the model).
+fn shipped(name: &str) -> Skeleton {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("data/skeletons/{name}.csv"));
+    let text = std::fs::read_to_string(&path).expect("shipped skeleton");
+    let mut chains: Vec<Vec<Point3<f64>>> = Vec::new();
+    for line in text.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|f| f.trim().parse().expect("number"))
+            .collect();
+        let r = v[0] as usize;
+        if chains.len() < r {
+            chains.resize(r, Vec::new());
+        }
+        chains[r - 1].push(Point3::new(v[2], v[3], v[4]));
+    }
+    Skeleton::from_chains(&chains, &path).expect("skeleton")
+}
+
+/// A fin of `radials` nearly parallel radials of uneven lengths (4 to 28
+/// segments), wiggling less than their spacing so that none cross.
+fn synthesized(radials: usize) -> Skeleton {
+    let chains: Vec<Vec<Point3<f64>>> = (0..radials)
+        .map(|r| {
+            let n = 4 + (r * 7 + 3) % 25;
+            (0..=n)
+                .map(|j| {
+                    let wiggle = 2.0 * ((r * 13 + j * 5) % 7) as f64 / 7.0 - 1.0;
+                    Point3::new(30.0 + 9.0 * j as f64, 12.0 * r as f64 + 1.5 * wiggle, 0.0)
+                })
+                .collect()
         })
         .collect();
-    let mut odd = SynthParams::atlantic();
-    odd.radials = 7;
-    for (name, p) in [
-        ("synth cownose", SynthParams::cownose()),
-        ("synth 7 radials", odd),
-    ] {
-        out.push((name.to_string(), generate(&p).expect("synthesized")));
+    Skeleton::from_chains(&chains, Path::new("<synthesized>")).expect("synthesized skeleton")
+}
+
+fn skeletons() -> Vec<(String, Skeleton)> {
+    let mut out: Vec<(String, Skeleton)> = ["cownose", "atlantic", "legacy_cownose"]
+        .iter()
+        .map(|n| (n.to_string(), shipped(n)))
+        .collect();
+    for r in [7, 33] {
+        out.push((format!("synthesized, {r} radials"), synthesized(r)));
     }
     out
 }
