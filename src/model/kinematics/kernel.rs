@@ -8,7 +8,7 @@ use std::array;
 use std::f64::consts::TAU;
 use std::ops::{Mul, Range, Sub};
 
-/// The vector path [`run`] takes on this CPU.
+/// The vector path `evaluate` takes on this CPU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SimdPath {
     /// 8 lanes: AVX-512F/DQ and FMA.

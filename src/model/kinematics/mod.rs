@@ -433,7 +433,7 @@ fn check_phases(phases: &[f64]) -> Result<()> {
 /// `radials` x `rows` cells.
 fn sample_bytes(radials: usize, rows: usize, n: usize, opts: EvalOptions) -> u128 {
     let (r, s) = (radials as u128, rows as u128);
-    let (n, np) = (n as u128, padded(n as usize) as u128);
+    let (n, np) = (n as u128, padded(n) as u128);
     let (d, rec) = (u128::from(opts.derivatives), u128::from(opts.record));
     let per_sample = n + 3 * np + np * s * 3 + r * np * (1 + d * N_PARAMS as u128) + d * 4 * np * s;
     let record = rec * n * ((s + 1) * r * 3 + r * s);
