@@ -2,7 +2,7 @@
 //! and reading a track (tidy or DeepLabCut) as the fit would.
 
 use clap::{Args, Subcommand};
-use raygait::io::track::read_track;
+use raygait::io::track::read_track_with;
 use raygait::model::track::Track;
 use raygait::request::track_synth::TrackSynthRequest;
 use raygait::request::DlcSpec;
@@ -19,8 +19,8 @@ pub enum TrackCmd {
 
 /// Reads `path` as a track, DeepLabCut options from `dlc`; prints warnings.
 fn load_track(path: &std::path::Path, dlc: &DlcSpec) -> anyhow::Result<Track> {
-    let opts = dlc.resolve(&raygait::request::Place::cwd())?;
-    let track = read_track(path, opts.as_ref())?;
+    let opts = dlc.merged(&raygait::request::Place::cwd())?;
+    let track = read_track_with(path, opts.as_ref())?;
     for w in &track.warnings {
         eprintln!("warning: {w}");
     }

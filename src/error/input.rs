@@ -17,6 +17,9 @@ pub enum InputError {
     /// The file is not text.
     #[error("the file is not UTF-8 text (binary data?): export it as a plain CSV/TOML file")]
     NotText,
+    /// An HDF5 file (DeepLabCut's default output) where a CSV is read.
+    #[error("this is an HDF5 file (DeepLabCut's default output), which the command line does not read: read it from Python (`pip install \"raygait[dlc]\"`, then `raygait.read_deeplabcut(path, ...)`), or have DeepLabCut write a CSV beside it (`deeplabcut.analyze_videos(..., save_as_csv=True)`) and give that")]
+    Hdf5,
     /// The file is larger than any input may be.
     #[error("the file is larger than the {max_mb} MB an input may be (see docs/reference-exit-codes.md#limits-of-the-counts)")]
     TooLarge {

@@ -30,13 +30,15 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    /// A file could not be read or written. The OS error is part of the
+    /// message and not also a `source()`: a chain printer (anyhow's `{:#}`,
+    /// the Python bindings) would print it twice.
+    #[error("{}: {os}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// The OS error.
-        source: std::io::Error,
+        os: std::io::Error,
     },
     /// An output path cannot be written as asked (a file where a folder
     /// should be, a folder held by another run).
@@ -95,7 +97,7 @@ impl Error {
     pub fn io(path: &Path, source: std::io::Error) -> Self {
         Error::Io {
             path: path.to_path_buf(),
-            source,
+            os: source,
         }
     }
 

@@ -170,7 +170,12 @@ pub fn read(path: &Path) -> Result<Vec<u8>> {
 /// Reads a whole file as UTF-8 text, naming it in the error; a leading
 /// UTF-8 byte-order mark (as spreadsheet exports write) is dropped.
 pub(crate) fn read_text(path: &Path) -> Result<String> {
-    let mut bytes = read(path)?;
+    text_of(path, read(path)?)
+}
+
+/// The bytes read from `path` as UTF-8 text, a leading byte-order mark
+/// dropped.
+pub(crate) fn text_of(path: &Path, mut bytes: Vec<u8>) -> Result<String> {
     if bytes.starts_with(BOM) {
         bytes.drain(..BOM.len());
     }

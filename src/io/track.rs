@@ -75,11 +75,103 @@ fn maybe_number(s: &str, column: &str) -> std::result::Result<Option<f64>, Input
 }
 
 fn station_value(s: &str) -> std::result::Result<f64, InputError> {
-    let c = parse_finite(s, "station")? + 0.0;
+    station_in_range(parse_finite(s, "station")?)
+}
+
+/// A chord station: a fraction in [0, 1] (-0 read as 0).
+fn station_in_range(c: f64) -> std::result::Result<f64, InputError> {
+    let c = c + 0.0;
     if !(0.0..=1.0).contains(&c) {
         return Err(InputError::StationOutOfRange { value: c });
     }
     Ok(c)
+}
+
+/// A likelihood: in [0, 1].
+fn likelihood_in_range(p: f64) -> std::result::Result<f64, InputError> {
+    if (0.0..=1.0).contains(&p) {
+        Ok(p)
+    } else {
+        Err(InputError::OutOfRange {
+            item: "likelihood".into(),
+            value: p.to_string(),
+            reason: "a likelihood is in [0, 1]".into(),
+        })
+    }
+}
+
+/// A tidy track of columns in memory (t in s, station a chord fraction, z
+/// in mm, likelihood optional), checked as [`parse_tidy`] checks a file's
+/// rows: NaN z or likelihood is a missing sample; an infinite value, a
+/// station outside [0, 1] or a likelihood outside [0, 1] is refused at its
+/// row (1-based, as `line` of `source`). No text is made in between.
+pub fn tidy_from_columns(
+    t: &[f64],
+    station: &[f64],
+    z: &[f64],
+    likelihood: Option<&[f64]>,
+    source: &Path,
+) -> Result<Track> {
+    let n = t.len();
+    let lengths = [
+        Some(station.len()),
+        Some(z.len()),
+        likelihood.map(<[f64]>::len),
+    ];
+    if let Some(bad) = lengths.into_iter().flatten().find(|&m| m != n) {
+        return Err(Error::setting(
+            "track",
+            format!("the columns differ in length: t has {n} values, another {bad}"),
+        ));
+    }
+    if n == 0 {
+        return Err(Error::input(
+            source,
+            None,
+            InputError::Empty {
+                expected: TIDY_HEADER.into(),
+            },
+        ));
+    }
+    let finite = |v: f64, column: &str| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(InputError::NonFinite {
+                column: column.into(),
+                value: v.to_string(),
+            })
+        }
+    };
+    let maybe = |v: f64, column: &str| {
+        if v.is_nan() {
+            Ok(None)
+        } else {
+            finite(v, column).map(Some)
+        }
+    };
+    let mut raw = Vec::with_capacity(n);
+    for i in 0..n {
+        let at = |what| Error::input(source, Some(i + 1), what);
+        let c = station_in_range(finite(station[i], "station").map_err(at)?).map_err(at)?;
+        let mut zi = maybe(z[i], "z").map_err(at)?;
+        let mut p = 1.0;
+        if let Some(l) = likelihood {
+            match maybe(l[i], "likelihood").map_err(at)? {
+                Some(v) => p = likelihood_in_range(v).map_err(at)?,
+                None => zi = None,
+            }
+        }
+        raw.push(Raw {
+            t: finite(t[i], "t").map_err(at)?,
+            station: c,
+            z: zi,
+            likelihood: p,
+            line: i + 1,
+            label: c.to_string(),
+        });
+    }
+    assemble(raw, source, likelihood.is_some(), Vec::new())
 }
 
 /// Parses a tidy track (`t,station,z[,likelihood]`); `file` labels errors.
@@ -130,14 +222,7 @@ pub fn parse_tidy(text: &str, file: &Path) -> Result<Track> {
         let mut likelihood = 1.0;
         if has_likelihood {
             match maybe_number(&rec[3], "likelihood").map_err(at)? {
-                Some(p) if (0.0..=1.0).contains(&p) => likelihood = p,
-                Some(p) => {
-                    return Err(at(InputError::OutOfRange {
-                        item: "likelihood".into(),
-                        value: p.to_string(),
-                        reason: "a likelihood is in [0, 1]".into(),
-                    }))
-                }
+                Some(p) => likelihood = likelihood_in_range(p).map_err(at)?,
                 None => z = None,
             }
         }
@@ -487,29 +572,86 @@ fn dlc_frames(
 /// Reads a track file: DeepLabCut when it starts with a `scorer` row
 /// (then `dlc` must be given), tidy otherwise.
 pub fn read_track(path: &Path, dlc: Option<&DlcOptions>) -> Result<Track> {
-    let text = crate::io::read_text(path)?;
-    let text = text.as_str();
-    match (looks_like_dlc(text), dlc) {
-        (true, Some(o)) => parse_dlc(text, path, o),
-        (true, None) => Err(Error::input(
-            path,
-            Some(1),
-            InputError::other(
-                None,
-                "this is a DeepLabCut file: give its body-part map and scale (--dlc-config FILE, or --dlc-map, --px-per-mm, --fps and a rest plane)",
-            ),
-        )),
-        (false, Some(_)) => Err(Error::input(
-            path,
-            Some(1),
-            InputError::other(
-                None,
-                "DeepLabCut options were given but the file has no `scorer` header row: a tidy track needs no --dlc-* options",
-            ),
-        )),
-        (false, None) => parse_tidy(text, path),
+    let text = track_text(path)?;
+    match (looks_like_dlc(&text), dlc) {
+        (true, Some(o)) => parse_dlc(&text, path, o),
+        (true, None) => Err(missing_dlc(&text, path, &DlcConfig::default())),
+        (false, Some(_)) => Err(not_dlc(path)),
+        (false, None) => parse_tidy(&text, path),
     }
 }
+
+/// [`read_track`] with the DeepLabCut options as given (unchecked): every
+/// missing one is named in one error, with a sidecar to fill in that lists
+/// the file's body parts.
+pub fn read_track_with(path: &Path, dlc: Option<&DlcConfig>) -> Result<Track> {
+    parse_track_with(&track_text(path)?, path, dlc)
+}
+
+/// [`read_track_with`] of text already read; `file` labels errors.
+pub fn parse_track_with(text: &str, file: &Path, dlc: Option<&DlcConfig>) -> Result<Track> {
+    match (looks_like_dlc(text), dlc) {
+        (true, cfg) => {
+            let cfg = cfg.cloned().unwrap_or_default();
+            if !cfg.missing().is_empty() {
+                return Err(missing_dlc(text, file, &cfg));
+            }
+            parse_dlc(text, file, &cfg.resolve()?)
+        }
+        (false, Some(_)) => Err(not_dlc(file)),
+        (false, None) => parse_tidy(text, file),
+    }
+}
+
+/// The text of a track file; an HDF5 file is refused with the two ways in.
+fn track_text(path: &Path) -> Result<String> {
+    let bytes = crate::io::read(path)?;
+    if bytes.starts_with(HDF5_SIGNATURE) {
+        return Err(Error::input(path, None, InputError::Hdf5));
+    }
+    crate::io::text_of(path, bytes)
+}
+
+/// The error of a DeepLabCut file read without all its settings.
+fn missing_dlc(text: &str, file: &Path, cfg: &DlcConfig) -> Error {
+    match dlc_body_parts(text, file) {
+        Ok(parts) => Error::input(
+            file,
+            None,
+            InputError::other(None, cfg.missing_message(&parts)),
+        ),
+        Err(e) => e,
+    }
+}
+
+/// The error of DeepLabCut options given for a tidy track.
+fn not_dlc(file: &Path) -> Error {
+    Error::input(
+        file,
+        Some(1),
+        InputError::other(
+            None,
+            "DeepLabCut options were given but the file has no `scorer` header row: a tidy track needs no --dlc-* options",
+        ),
+    )
+}
+
+/// The body parts of a DeepLabCut CSV's header, in file order, each once.
+pub fn dlc_body_parts(text: &str, file: &Path) -> Result<Vec<String>> {
+    let rows = records(text, file)?;
+    let h = dlc_header(&rows, file)?;
+    let mut parts: Vec<String> = Vec::new();
+    for (_, part) in &h.columns {
+        if !parts.contains(part) {
+            parts.push(part.clone());
+        }
+    }
+    Ok(parts)
+}
+
+/// The first bytes of an HDF5 file (the HDF5 format specification, "Format
+/// Signature"), as pandas and PyTables write DeepLabCut's .h5 output.
+const HDF5_SIGNATURE: &[u8] = b"\x89HDF\r\n\x1a\n";
 
 /// A synthetic track as tidy CSV, `comments` as leading `#` lines. z is
 /// written to 0.1 micrometre.

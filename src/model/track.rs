@@ -363,18 +363,115 @@ impl DlcConfig {
         self
     }
 
-    /// Checks the options: everything needed is present and in range.
-    pub fn resolve(&self) -> Result<DlcOptions> {
-        let need = |item: &str, flag: &str| {
-            Error::setting(
-                item,
-                format!("a DeepLabCut track needs it: give {flag} or `{item}` in the sidecar (--dlc-config)"),
-            )
+    /// The settings a DeepLabCut track needs that `self` lacks, by their
+    /// sidecar keys (`reference` stands for the rest plane: `reference` or
+    /// `zero_px`).
+    pub fn missing(&self) -> Vec<&'static str> {
+        let mut out = Vec::new();
+        if self.fps.is_none() {
+            out.push("fps");
+        }
+        if self.px_per_mm.is_none() {
+            out.push("px_per_mm");
+        }
+        if self.reference.is_none() && self.zero_px.is_none() {
+            out.push("reference");
+        }
+        if self.stations.is_empty() {
+            out.push("stations");
+        }
+        out
+    }
+
+    /// One message naming every setting [`DlcConfig::missing`] lists, with
+    /// a sidecar TOML to fill in and paste: the values given kept, the
+    /// missing ones marked `FILL IN`, the stations one per body part of
+    /// `parts` (the file's; placeholders when empty).
+    pub fn missing_message(&self, parts: &[String]) -> String {
+        let missing = self.missing();
+        format!(
+            "a DeepLabCut track needs {}: give them as flags (--fps, --px-per-mm, \
+             --dlc-reference or --zero-px, --dlc-map), as the Python keywords of the \
+             same names as the sidecar's keys, or in a sidecar TOML (--dlc-config FILE; \
+             Python config=FILE); docs/guide-deeplabcut.md says how to measure each. \
+             A sidecar to fill in:\n{}",
+            missing.join(", "),
+            self.template(parts)
+        )
+    }
+
+    /// The sidecar TOML of `self`, missing settings as marked placeholders.
+    fn template(&self, parts: &[String]) -> String {
+        const FILL: &str = "  # FILL IN";
+        let mut t = String::new();
+        let mut line = |key: &str, given: Option<String>, placeholder: &str, why: &str| match given
+        {
+            Some(v) => t.push_str(&format!("{key} = {v}\n")),
+            None => t.push_str(&format!("{key} = {placeholder}{FILL}: {why}\n")),
         };
-        let fps = self.fps.ok_or_else(|| need("fps", "--fps"))?;
-        let px_per_mm = self
-            .px_per_mm
-            .ok_or_else(|| need("px_per_mm", "--px-per-mm"))?;
+        line(
+            "fps",
+            self.fps.map(|v| format!("{v:?}")),
+            "30.0",
+            "the video's frame rate (frames per second)",
+        );
+        line(
+            "px_per_mm",
+            self.px_per_mm.map(|v| format!("{v:?}")),
+            "1.0",
+            "image scale, from two points a known distance apart",
+        );
+        match (&self.reference, self.zero_px) {
+            (_, Some(z)) => line("zero_px", Some(format!("{z:?}")), "", ""),
+            (r, None) => line(
+                "reference",
+                r.as_ref().map(|r| format!("{r:?}")),
+                "\"BODYPART\"",
+                "a tracked body part on the rest plane (the fin base), or write zero_px = PX",
+            ),
+        }
+        if let Some(v) = self.vertical {
+            line("vertical", Some(format!("\"{v}\"")), "", "");
+        }
+        line(
+            "likelihood_cutoff",
+            Some(format!("{:?}", self.likelihood_cutoff.unwrap_or(0.6))),
+            "",
+            "",
+        );
+        if let Some(i) = &self.individual {
+            line("individual", Some(format!("{i:?}")), "", "");
+        }
+        if self.stations.is_empty() {
+            t.push_str("\n[stations]  # FILL IN: body part = chord station, 0 at the leading edge, 1 at the trailing edge\n");
+            let names: Vec<String> = if parts.is_empty() {
+                (1..=3).map(|i| format!("BODYPART{i}")).collect()
+            } else {
+                parts.to_vec()
+            };
+            let n = names.len() as f64;
+            for (i, part) in names.iter().enumerate() {
+                t.push_str(&format!("{part:?} = {:.2}\n", (i as f64 + 0.5) / n));
+            }
+        } else {
+            t.push_str("\n[stations]\n");
+            for (part, c) in &self.stations {
+                t.push_str(&format!("{part:?} = {c:?}\n"));
+            }
+        }
+        t
+    }
+
+    /// Checks the options: everything needed is present and in range. All
+    /// missing settings are named in one error ([`DlcConfig::missing_message`]).
+    pub fn resolve(&self) -> Result<DlcOptions> {
+        let missing = || Error::setting("dlc", self.missing_message(&[]));
+        let (Some(fps), Some(px_per_mm)) = (self.fps, self.px_per_mm) else {
+            return Err(missing());
+        };
+        if !self.missing().is_empty() {
+            return Err(missing());
+        }
         for (item, v) in [("fps", fps), ("px_per_mm", px_per_mm)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::setting(
@@ -393,25 +490,15 @@ impl DlcConfig {
         let rest = match (&self.reference, self.zero_px) {
             (Some(r), None) => RestPlane::Reference(r.clone()),
             (None, Some(z)) if z.is_finite() => RestPlane::Fixed(z),
-            (None, Some(z)) => {
-                return Err(Error::setting("zero_px", format!("{z} is not finite")))
-            }
+            (None, Some(z)) => return Err(Error::setting("zero_px", format!("{z} is not finite"))),
             (Some(_), Some(_)) => {
                 return Err(Error::setting(
                     "reference/zero_px",
                     "give one rest plane: a reference body part or a fixed coordinate, not both",
                 ))
             }
-            (None, None) => {
-                return Err(Error::setting(
-                    "reference/zero_px",
-                    "a DeepLabCut track needs the rest plane: --dlc-reference BODYPART (tracked, e.g. the fin base) or --zero-px PX (fixed image coordinate)",
-                ))
-            }
+            (None, None) => return Err(missing()),
         };
-        if self.stations.is_empty() {
-            return Err(need("stations", "--dlc-map bodypart=station,..."));
-        }
         let mut seen: Vec<(f64, &str)> = Vec::new();
         for (part, &c) in &self.stations {
             if !(c.is_finite() && (0.0..=1.0).contains(&c)) {

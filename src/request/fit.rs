@@ -11,7 +11,7 @@ use crate::analysis::fit::{
     FitStatus, Loss,
 };
 use crate::error::{Error, Result};
-use crate::io::track::read_track;
+use crate::io::track::read_track_with;
 use crate::io::OutputSet;
 use crate::solvers::progress::OnProgress;
 use serde::{Deserialize, Serialize};
@@ -183,8 +183,11 @@ impl FitRequest {
             (Some(t), _) => (t.clone(), "the track".to_string()),
             (None, Some(p)) => {
                 let path = at.input("track", p)?;
-                let dlc = self.dlc.resolve(at)?;
-                (read_track(&path, dlc.as_ref())?, path.display().to_string())
+                let dlc = self.dlc.merged(at)?;
+                (
+                    read_track_with(&path, dlc.as_ref())?,
+                    path.display().to_string(),
+                )
             }
             (None, None) => return Err(Error::setting("track", "name the track file")),
         };

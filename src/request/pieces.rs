@@ -436,6 +436,12 @@ pub struct DlcSpec {
 impl DlcSpec {
     /// The merged, resolved DeepLabCut options, when any was given.
     pub fn resolve(&self, at: &Place) -> Result<Option<crate::model::track::DlcOptions>> {
+        self.merged(at)?.map(|c| c.resolve()).transpose()
+    }
+
+    /// The sidecar's options overridden by the flags, unchecked (see
+    /// [`crate::io::track::read_track_with`]), when any was given.
+    pub fn merged(&self, at: &Place) -> Result<Option<crate::model::track::DlcConfig>> {
         use crate::model::track::DlcConfig;
         if *self == DlcSpec::default() {
             return Ok(None);
@@ -464,6 +470,6 @@ impl DlcSpec {
             individual: self.dlc_individual.clone(),
             stations,
         });
-        merged.resolve().map(Some)
+        Ok(Some(merged))
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::common::{raygait, root, shipped, skeleton, temp_dir};
 use raygait::error::InputError;
-use raygait::io::track::{parse_dlc, parse_tidy, read_track};
+use raygait::io::track::{parse_dlc, parse_tidy, read_track, read_track_with};
 use raygait::model::track::{DlcConfig, DlcOptions};
 use raygait::synth::track::{synth_track, TrackSynth, DEFAULT_STATIONS};
 use raygait::Gait;
@@ -417,4 +417,109 @@ fn track_info_reports_masked_samples_and_bad_tracks_exit_1() {
         err.contains("track_all_masked.csv") && err.contains("station 0.5"),
         "{err}"
     );
+}
+
+#[test]
+fn every_missing_deeplabcut_setting_is_named_in_one_message_with_a_sidecar_to_paste() {
+    let p = shipped("data/tracks/dlc_example.csv");
+    let text = std::fs::read_to_string(&p).expect("shipped");
+    // The body parts, read here from the `bodyparts` row by hand.
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("bodyparts,"))
+        .expect("a bodyparts row");
+    let mut parts: Vec<&str> = row.split(',').skip(1).collect();
+    parts.dedup();
+    let e = read_track_with(&p, None).expect_err("no settings given");
+    let msg = e.to_string();
+    assert!(msg.contains("dlc_example.csv"), "{msg}");
+    assert!(
+        msg.contains("needs fps, px_per_mm, reference, stations:"),
+        "{msg}"
+    );
+    let (_, sidecar) = msg
+        .split_once("A sidecar to fill in:\n")
+        .expect("a template");
+    let cfg: DlcConfig = toml::from_str(sidecar).expect("the template is TOML");
+    let listed: Vec<&str> = cfg.stations.keys().map(String::as_str).collect();
+    let mut sorted = parts.clone();
+    sorted.sort_unstable();
+    assert_eq!(listed, sorted, "one station line per body part");
+    assert!(cfg.missing().is_empty(), "pasted, it reads: {cfg:?}");
+    // A setting already given is kept in the template, not asked for.
+    let given = DlcConfig {
+        fps: Some(30.0),
+        ..DlcConfig::default()
+    };
+    let msg = read_track_with(&p, Some(&given))
+        .expect_err("three still missing")
+        .to_string();
+    assert!(
+        msg.contains("needs px_per_mm, reference, stations:"),
+        "{msg}"
+    );
+    assert!(msg.contains("\nfps = 30.0\n"), "{msg}");
+    // The command line reports them at once too.
+    let (code, _, err) = raygait(
+        &[
+            "track",
+            "info",
+            "--track",
+            &p.display().to_string(),
+            "--fps",
+            "30",
+        ],
+        None,
+    );
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(err.matches("error:").count(), 1, "{err}");
+    assert!(
+        err.contains("needs px_per_mm, reference, stations:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_hdf5_track_is_refused_naming_the_python_package_and_save_as_csv() {
+    let dir = temp_dir("hdf5");
+    let h5 = dir.join("videoDLC_resnet50.h5");
+    // The HDF5 format signature, then bytes that are not UTF-8.
+    let mut bytes = b"\x89HDF\r\n\x1a\n".to_vec();
+    bytes.extend([0u8, 0xff, 0xfe, 0x00]);
+    std::fs::write(&h5, bytes).expect("write");
+    let e = read_track_with(&h5, None).expect_err("HDF5 is not read");
+    assert_eq!(e.input_error(), Some(&InputError::Hdf5));
+    let (code, _, err) = raygait(
+        &[
+            "fit",
+            "--skeleton",
+            &shipped("data/skeletons/cownose.csv").display().to_string(),
+            "--track",
+            &h5.display().to_string(),
+        ],
+        Some(&dir),
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("raygait[dlc]"), "{err}");
+    assert!(err.contains("save_as_csv=True"), "{err}");
+    assert!(!err.contains("UTF-8"), "{err}");
+}
+
+#[test]
+fn a_missing_track_prints_its_os_error_once() {
+    let dir = temp_dir("missing-track");
+    let (code, _, err) = raygait(
+        &[
+            "fit",
+            "--skeleton",
+            &shipped("data/skeletons/cownose.csv").display().to_string(),
+            "--track",
+            "nosuch.csv",
+        ],
+        Some(&dir),
+    );
+    assert_eq!(code, 1, "{err}");
+    // ENOENT's text as the OS gives it: "No such file or directory (os error 2)".
+    let text = std::io::Error::from_raw_os_error(2).to_string();
+    assert_eq!(err.matches(&text).count(), 1, "{err}");
 }

@@ -54,9 +54,9 @@ fn a_null_look_alike_survives_as_a_device_and_a_full_one_is_an_error() {
     assert_char_device(&null, 1, 3);
     let e = write_atomic(&full, b"step,value\n1,2\n").expect_err("a full device is an error");
     match &e {
-        Error::Io { path, source } => {
+        Error::Io { path, os } => {
             assert_eq!(path, &full);
-            assert_eq!(source.raw_os_error(), Some(28), "ENOSPC: {source}");
+            assert_eq!(os.raw_os_error(), Some(28), "ENOSPC: {os}");
         }
         other => panic!("an I/O error, not {other:?}"),
     }
