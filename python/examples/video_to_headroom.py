@@ -44,11 +44,12 @@ def main() -> None:
           f" tip amplitude {best.amplitude_mm:.1f} mm (the fitted gait flaps {now:.1f} mm);"
           f" binding region {best.binding_region}")
 
+    # The figure is optional: mypy --strict passes with or without matplotlib.
     try:
-        import matplotlib
+        import matplotlib  # type: ignore[import-not-found, unused-ignore]
 
         matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        import matplotlib.pyplot as plt  # type: ignore[import-not-found, unused-ignore]
     except ImportError:
         print("matplotlib is not installed: no figure (pip install matplotlib)")
         return

@@ -7,9 +7,12 @@ the strain of the cross-bracing between radials, and its verdict under
 regional failure limits. Angles are degrees here, as in files and on the
 command line; phase is in cycles; lengths are millimetres.
 
-The work runs in Rust (the ``raygait`` crate) without the GIL; every Rust
-error is raised as :class:`raygait.Error` (a ``ValueError``) with the message
-the command line prints.
+The work runs in Rust (the ``raygait`` crate) without the GIL; every error is a
+:class:`raygait.Error` with the message the command line prints, and also of
+the built-in class Python code expects: :class:`raygait.InvalidError` is a
+``ValueError``, :class:`raygait.FileError` an ``OSError`` and
+:class:`raygait.FileMissingError` a ``FileNotFoundError``. Fits that do not
+converge warn with :class:`raygait.ConvergenceWarning`.
 """
 
 from __future__ import annotations
@@ -21,8 +24,11 @@ from typing import Any, Callable, Mapping, Optional, Sequence, Tuple, Union
 from ._raygait import (
     Envelope,
     Error,
+    FileError,
+    FileMissingError,
     Fit,
     Gait,
+    InvalidError,
     MaxAmp,
     Regions,
     Simulation,
@@ -44,13 +50,24 @@ from ._answer import (
     _paths,
 )
 from ._synth import skeleton_synth, track_synth
+from ._tracks import (
+    ConvergenceWarning,
+    read_deeplabcut,
+    read_track,
+    track_dataframe,
+    warn_unless_converged,
+)
 
 __all__ = [
     "Answer",
+    "ConvergenceWarning",
     "Envelope",
     "Error",
+    "FileError",
+    "FileMissingError",
     "Fit",
     "Gait",
+    "InvalidError",
     "MaxAmp",
     "Regions",
     "Simulation",
@@ -60,6 +77,7 @@ __all__ = [
     "envelope",
     "feasible_probability",
     "fit",
+    "fit_many",
     "hydro",
     "irjp",
     "limits",
@@ -85,106 +103,6 @@ def _space_name(name: str) -> str:
 
 def _space(d: Optional[Mapping[str, Any]]) -> Optional[dict]:
     return None if d is None else {_space_name(k): v for k, v in d.items()}
-
-
-def _is_dataframe(obj: Any) -> bool:
-    return type(obj).__module__.startswith("pandas") and hasattr(obj, "to_csv")
-
-
-def track_dataframe(track: Track):
-    """The usable samples of ``track`` as a pandas DataFrame with columns
-    ``t`` (s), ``station``, ``z`` (mm) and ``likelihood``."""
-    import pandas as pd
-
-    cols = track.columns()
-    return pd.DataFrame({k: cols[k] for k in ("t", "station", "z", "likelihood")})
-
-
-def read_track(track: Union[Track, PathLike, Any]) -> Track:
-    """A :class:`Track` from a Track, a tidy CSV path, or a pandas DataFrame
-    with columns ``t``, ``station``, ``z`` (and optionally ``likelihood``).
-    NaN z marks a missing sample (masked, not fatal)."""
-    if isinstance(track, Track):
-        return track
-    if _is_dataframe(track):
-        cols = ["t", "station", "z"]
-        missing = [c for c in cols if c not in track.columns]
-        if missing:
-            raise Error(
-                f"a track DataFrame needs columns t, station, z (and optionally likelihood); "
-                f"missing: {', '.join(missing)}"
-            )
-        if "likelihood" in track.columns:
-            cols.append("likelihood")
-        return Track.from_tidy_text(track[cols].to_csv(index=False), "<DataFrame>")
-    return Track.from_csv(os.fspath(track))
-
-
-def _dlc_text(df) -> str:
-    """DeepLabCut CSV text of the DataFrame pandas gives for DLC output
-    (``read_hdf``, or ``read_csv(header=[0, 1, 2], index_col=0)``)."""
-    cols = df.columns
-    if getattr(cols, "nlevels", 1) not in (3, 4):
-        raise Error(
-            "a DeepLabCut DataFrame has 3 column levels (scorer, bodyparts, coords) "
-            "or 4 (scorer, individuals, bodyparts, coords)"
-        )
-    first = cols[0]
-    if isinstance(first, tuple) and str(first[0]).lower() == "scorer":
-        # read_csv(header=[0, 1, 2]) without index_col: the frame column.
-        df = df.set_index(first)
-    df = df.copy()
-    df.index.name = None
-    if cols.nlevels == 3:
-        df.columns.names = ["scorer", "bodyparts", "coords"]
-    else:
-        df.columns.names = ["scorer", "individuals", "bodyparts", "coords"]
-    return df.to_csv()
-
-
-def read_deeplabcut(
-    df_or_path: Union[PathLike, Any],
-    stations: Optional[Mapping[str, float]] = None,
-    px_per_mm: Optional[float] = None,
-    fps: Optional[float] = None,
-    reference: Optional[str] = None,
-    *,
-    zero_px: Optional[float] = None,
-    vertical: Optional[str] = None,
-    likelihood_cutoff: Optional[float] = None,
-    individual: Optional[str] = None,
-    config: Optional[PathLike] = None,
-) -> Track:
-    """Reads DeepLabCut output (``analyze_videos``) as a :class:`Track`.
-
-    ``df_or_path`` is a DLC CSV path or the DataFrame ``pandas.read_hdf`` /
-    ``pandas.read_csv(header=[0, 1, 2], index_col=0)`` gives. ``stations``
-    maps body parts to chord stations (fractions in [0, 1]); ``px_per_mm``
-    is the image scale and ``fps`` the frame rate (t = frame / fps). The rest
-    plane is a ``reference`` body part's coordinate in each frame, or the
-    fixed image coordinate ``zero_px``. ``vertical`` is the image axis that
-    carries z up (``-y`` by default: image y points down). Samples with a
-    likelihood under ``likelihood_cutoff`` (default 0.6) are masked.
-    ``config`` is a sidecar TOML with the same keys (as ``raygait fit
-    --dlc-config``); the arguments given here override it.
-    """
-    options = {
-        "stations": dict(stations or {}),
-        "px_per_mm": px_per_mm,
-        "fps": fps,
-        "reference": reference,
-        "zero_px": zero_px,
-        "vertical": vertical,
-        "likelihood_cutoff": likelihood_cutoff,
-        "individual": individual,
-    }
-    options = {k: v for k, v in options.items() if v is not None and v != {}}
-    cfg = None if config is None else os.fspath(config)
-    if _is_dataframe(df_or_path):
-        return Track.from_deeplabcut_text(
-            _dlc_text(df_or_path), "<DataFrame>", cfg, json.dumps(options)
-        )
-    return Track.from_deeplabcut_csv(os.fspath(df_or_path), cfg, json.dumps(options))
 
 
 def fit(
@@ -233,7 +151,119 @@ def fit(
         "starts": _count("starts", starts),
         "max_iters": _count("max_iters", max_iters),
     }
-    return _raygait.fit(json.dumps(request), skel, read_track(track), regions, progress)
+    result = _raygait.fit(json.dumps(request), skel, read_track(track), regions, progress)
+    warn_unless_converged(result, "the fit")
+    return result
+
+
+#: The gait unknowns, in the order of a fit's report.
+_UNKNOWNS = ("theta_max_deg", "nc", "ns", "delta_deg", "phase", "period_s")
+
+
+def _batch_name(item: Any, i: int) -> str:
+    """The row name of a batch item: a path's file name, else ``<item i>``."""
+    if isinstance(item, (str, os.PathLike)):
+        return os.path.basename(os.fspath(item))
+    return f"<item {i}>"
+
+
+def _batch_track(item: Any, dlc: Optional[Mapping[str, Any]]) -> Any:
+    """A batch item as :func:`fit` takes it: a path is read (DeepLabCut
+    when it is an .h5 or ``dlc`` options are given), anything else kept."""
+    if isinstance(item, (str, os.PathLike)):
+        path = os.fspath(item)
+        if dlc is not None or path.lower().endswith((".h5", ".hdf5", ".hdf")):
+            return read_deeplabcut(path, **dict(dlc or {}))
+        return read_track(path)
+    return item
+
+
+def _batch_row(name: str, skel: Skeleton, track: Any, regions: Optional[Regions],
+               fit_kwargs: Mapping[str, Any]) -> dict:
+    """One batch row: the fit's inputs, intervals, status and nrmse, and
+    with ``regions`` the probability of holding and the headroom."""
+    import warnings
+
+    row: dict = {"file": name}
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ConvergenceWarning)
+        f = fit(skel, track, regions, **fit_kwargs)
+    row["status"] = f.status
+    row["error"] = None
+    g = f.gait
+    values = dict(g.to_dict(), period_s=f.period_s)
+    for key in _UNKNOWNS:
+        band = f.ci95.get(key)
+        row[key] = values[key]
+        row[f"{key}_lo"] = None if band is None else band[0]
+        row[f"{key}_hi"] = None if band is None else band[1]
+    row["nrmse"] = f.nrmse
+    row["warnings"] = "; ".join(str(w.message) for w in caught) or None
+    if regions is not None:
+        row["feasible_probability"] = feasible_probability(skel, f, regions)["feasible_probability"]
+        best = maxamp(skel, regions, gait=f)
+        row["headroom_theta_max_deg"] = best.gait.theta_max_deg
+        row["headroom_amplitude_mm"] = best.amplitude_mm
+        row["headroom_status"] = best.status
+    return row
+
+
+def fit_many(
+    items: Sequence[Any],
+    skel: Skeleton,
+    regions: Optional[Regions] = None,
+    *,
+    dlc: Optional[Mapping[str, Any]] = None,
+    progress: bool = True,
+    **fit_kwargs: Any,
+):  # type: ignore[no-untyped-def]
+    """Fits every video of a batch: a pandas DataFrame with one row per
+    item, in order.
+
+    ``items`` are track paths (a DeepLabCut .h5 or .csv with ``dlc``, the
+    keywords of :func:`read_deeplabcut`, e.g. ``dict(config="video.toml")``;
+    a tidy CSV without), :class:`Track` objects or DataFrames. The keyword
+    arguments of :func:`fit` (``period_s=``, ``ci=``, ...) apply to each.
+    Columns: ``file`` (the file's name, ``<item i>`` for one in memory),
+    ``status``, ``error`` (None when it fitted, else the error's message:
+    a failing video is a row, never the end of the batch), each unknown
+    (``theta_max_deg``, ``nc``, ``ns``, ``delta_deg``, ``phase``,
+    ``period_s``) with its 95% interval (``_lo``, ``_hi``), ``nrmse``,
+    ``warnings`` (the :class:`ConvergenceWarning` messages, not raised
+    here); with ``regions`` also ``feasible_probability`` and the headroom
+    (``headroom_theta_max_deg``, ``headroom_amplitude_mm``,
+    ``headroom_status``: :func:`maxamp` with the fitted gait).
+    ``progress`` draws a bar on stderr.
+    """
+    import sys
+
+    import pandas as pd
+
+    rows = []
+    n = len(items)
+    for i, item in enumerate(items):
+        name = _batch_name(item, i)
+        try:
+            rows.append(_batch_row(name, skel, _batch_track(item, dlc), regions, fit_kwargs))
+        except Exception as e:  # a broken video is a row with its error
+            rows.append({"file": name, "status": "error", "error": f"{type(e).__name__}: {e}"})
+        if progress:
+            done = int(30 * (i + 1) / max(n, 1))
+            sys.stderr.write(f"\rfit_many [{'#' * done}{'.' * (30 - done)}] {i + 1}/{n} {name[:40]:40}")
+            sys.stderr.flush()
+    if progress and n:
+        sys.stderr.write("\n")
+    columns = ["file", "status", "error"]
+    for key in _UNKNOWNS:
+        columns += [key, f"{key}_lo", f"{key}_hi"]
+    columns += ["nrmse", "warnings"]
+    if regions is not None:
+        columns += ["feasible_probability", "headroom_theta_max_deg",
+                    "headroom_amplitude_mm", "headroom_status"]
+    table = pd.DataFrame(rows, columns=columns)
+    # None, not NaN, where a video fitted.
+    table["error"] = pd.Series([r["error"] for r in rows], dtype=object)
+    return table
 
 
 def maxamp(

@@ -7,7 +7,7 @@ import json
 import os
 from typing import Any, Mapping, Optional, Sequence, Union
 
-from ._raygait import Error, Fit, Gait, Regions, Skeleton, Track
+from ._raygait import Fit, Gait, InvalidError, Regions, Skeleton, Track
 from . import _raygait
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -18,7 +18,7 @@ def _count(name: str, value: int) -> int:
     OverflowError deep in the bindings)."""
     n = int(value)
     if n < 0:
-        raise Error(f"{name}: {n} is negative")
+        raise InvalidError(f"{name}: {n} is negative: give a count >= 0")
     return n
 
 

@@ -1,22 +1,59 @@
 """Type stubs of the Rust extension raygait._raygait (re-exported by raygait)."""
 
-from typing import Any, Callable, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple, final
 
 import numpy as np
 import numpy.typing as npt
 
-F64 = npt.NDArray[np.float64]
+_F64 = npt.NDArray[np.float64]
+_I64 = npt.NDArray[np.int64]
 
-class Error(ValueError):
-    """An error raised by raygait: bad input, bad settings or an unreadable
-    file. The message is the one the command line prints after ``error: ``."""
+__all__ = [
+    "Error",
+    "InvalidError",
+    "FileError",
+    "FileMissingError",
+    "Skeleton",
+    "Gait",
+    "Regions",
+    "Simulation",
+    "simulate",
+    "Verdict",
+    "verdict",
+    "Track",
+    "Fit",
+    "fit",
+    "MaxAmp",
+    "maxamp",
+    "Envelope",
+    "envelope",
+    "answer",
+    "request_defaults",
+]
 
+class Error(Exception):
+    """The base of every error raised by raygait. The message is the one the
+    command line prints after ``error: ``."""
+
+class InvalidError(Error, ValueError):
+    """A bad value, setting or input file (a ValueError)."""
+
+class FileError(Error, OSError):
+    """A file that could not be read or written (an OSError)."""
+
+class FileMissingError(FileError, FileNotFoundError):
+    """A file that does not exist (a FileNotFoundError)."""
+
+@final
 class Skeleton:
     """A validated fin skeleton (rest pose), built once and never changed."""
 
     @staticmethod
     def from_csv(path: str, max_rest_z: Optional[float] = None) -> Skeleton:
         """Reads a joint table CSV (``radial,joint,x,y,z``, mm)."""
+    @staticmethod
+    def from_arrays(joints: npt.ArrayLike, max_rest_z: Optional[float] = None) -> Skeleton:
+        """A skeleton of an (n, 5) array of rows radial, joint, x, y, z (mm)."""
     @staticmethod
     def synth(name: str) -> Skeleton:
         """A synthetic skeleton: ``cownose`` or ``atlantic`` (first wave), ``reconstructed_cownose`` or ``reconstructed_atlantic`` (the shipped files)."""
@@ -42,9 +79,10 @@ class Skeleton:
     def source(self) -> str:
         """The file it was read from, as given (``<synthetic skeleton>``)."""
     @property
-    def joints(self) -> F64:
+    def joints(self) -> _F64:
         """Rest joints (n_joints, 5): radial, joint, x, y, z (mm)."""
 
+@final
 class Gait:
     """The gait inputs: theta_max and delta in degrees, phase in cycles."""
 
@@ -53,12 +91,13 @@ class Gait:
     ns: float
     delta_deg: float
     phase: float
-    def __init__(
-        self, theta_max_deg: float, nc: float, ns: float, delta_deg: float, phase: float = 0.0
-    ) -> None: ...
+    def __new__(
+        cls, theta_max_deg: float, nc: float, ns: float, delta_deg: float, phase: float = 0.0
+    ) -> Gait: ...
     def to_dict(self) -> Dict[str, float]:
         """The gait as a dict of the constructor's keys."""
 
+@final
 class Regions:
     """Regional failure-strain limits (a region file)."""
 
@@ -72,18 +111,21 @@ class Regions:
     def species(self) -> str:
         """The file's ``species`` text."""
 
+@final
 class Simulation:
     """One gait simulated over a cycle."""
 
-    positions: Optional[F64]
+    positions: Optional[_F64]
     """Joint positions (steps, n_joints, 3), rows as Skeleton.joints; None
     with positions=False."""
-    strain: Optional[F64]
+    strain: Optional[_F64]
     """Link strain (steps, n_links), fractions; None with positions=False."""
-    peak_strain: F64
+    peak_strain: _F64
     """Peak strain per link (n_links,)."""
-    links: F64
-    """(n_links, 2): radial r and joint s of link (r,s)-(r+1,s)."""
+    links: _I64
+    """(n_links, 2), int64: radial r and joint s of link (r,s)-(r+1,s)."""
+    skeleton: Skeleton
+    """The skeleton simulated."""
     @property
     def margin_amplitude_mm(self) -> float:
         """Largest peak-to-peak margin displacement (mm)."""
@@ -92,12 +134,14 @@ class Simulation:
         """Up:down flap ratio; None when the margin never goes down."""
     def to_dict(self) -> Dict[str, Any]:
         """The summary, as ``raygait simulate --json`` prints it."""
+    def _repr_html_(self) -> str: ...
 
 def simulate(skel: Skeleton, gait: Gait, steps: int = 100, positions: bool = True) -> Simulation:
     """Simulates one gait cycle at ``steps`` samples. ``positions=False``
     skips recording joint positions and per-sample strain (the fast path:
     peak strains and the summary only)."""
 
+@final
 class Verdict:
     """A feasibility verdict of one gait under regional limits."""
 
@@ -108,14 +152,19 @@ class Verdict:
     @property
     def regions(self) -> List[Dict[str, Any]]:
         """Per region: the dicts of the CLI's ``regions`` list."""
+    @property
+    def level(self) -> float:
+        """The level k of the limits."""
     def to_dict(self) -> Dict[str, Any]:
         """The verdict keys of ``raygait simulate --regions ... --json``."""
+    def _repr_html_(self) -> str: ...
 
 def verdict(
     skel: Skeleton, gait: Gait, regions: Regions, level: float = 0.0, steps: int = 100
 ) -> Verdict:
     """Judges a gait against the regional limits mean - level*SD."""
 
+@final
 class Track:
     """A validated fin-edge track: margin displacement (mm) at chord
     stations over time (s)."""
@@ -123,6 +172,15 @@ class Track:
     @staticmethod
     def from_csv(path: str) -> Track:
         """Reads a tidy track CSV (``t,station,z[,likelihood]``)."""
+    @staticmethod
+    def from_arrays(
+        t: npt.ArrayLike,
+        station: npt.ArrayLike,
+        z: npt.ArrayLike,
+        likelihood: Optional[npt.ArrayLike] = None,
+        source: str = "<arrays>",
+    ) -> Track:
+        """A track of columns in memory (no text in between)."""
     @staticmethod
     def from_tidy_text(text: str, source: str = "<DataFrame>") -> Track: ...
     @staticmethod
@@ -139,10 +197,11 @@ class Track:
     def masked(self) -> List[int]: ...
     @property
     def warnings(self) -> List[str]: ...
-    def columns(self) -> Dict[str, F64]:
+    def columns(self) -> Dict[str, _F64]:
         """Usable samples: ``t``, ``station``, ``z``, ``likelihood`` arrays."""
     def __len__(self) -> int: ...
 
+@final
 class Fit:
     """A fitted gait."""
 
@@ -161,8 +220,24 @@ class Fit:
         """``converged``, ``max_iterations``, ``stalled``, ``infeasible``..."""
     @property
     def feasible(self) -> Optional[bool]: ...
+    @property
+    def success(self) -> bool:
+        """``status == "converged"``."""
+    @property
+    def message(self) -> str:
+        """How the fit ended, in words, then its warnings."""
+    @property
+    def nit(self) -> int:
+        """Solver iterations of the returned run."""
+    @property
+    def warnings(self) -> List[str]: ...
+    @property
+    def skeleton(self) -> Skeleton: ...
+    @property
+    def track(self) -> Track: ...
     def to_dict(self) -> Dict[str, Any]:
         """The report, as ``raygait fit --json`` prints it."""
+    def _repr_html_(self) -> str: ...
     def curves(self, skel: Skeleton, track: Track, points: int = 200) -> Dict[str, Any]:
         """Model and data over one cycle (z / chord), for a figure: keys
         stations, cycle, model, unconstrained, data."""
@@ -176,6 +251,7 @@ def fit(
 ) -> Fit:
     """Called by :func:`raygait.fit`, which documents the request's keys."""
 
+@final
 class MaxAmp:
     """The largest feasible flap amplitude and the gait that gives it."""
 
@@ -187,27 +263,34 @@ class MaxAmp:
     def binding_region(self) -> Optional[str]: ...
     @property
     def status(self) -> str: ...
+    @property
+    def success(self) -> bool:
+        """``status == "solved"``."""
+    @property
+    def message(self) -> str: ...
     def to_dict(self) -> Dict[str, Any]:
         """The answer, as ``raygait maxamp --json`` prints it."""
+    def _repr_html_(self) -> str: ...
 
 def maxamp(
     request: str, skel: Skeleton, regions: Regions, fit: Optional[str] = None
 ) -> MaxAmp:
     """Called by :func:`raygait.maxamp`, which documents the request's keys."""
 
+@final
 class Envelope:
     """The largest feasible theta_max over a grid of two gait inputs."""
 
     @property
-    def theta_max_deg(self) -> F64:
+    def theta_max_deg(self) -> _F64:
         """(ny, nx), NaN where infeasible."""
     @property
-    def amplitude_mm(self) -> F64:
+    def amplitude_mm(self) -> _F64:
         """(ny, nx), NaN where infeasible."""
     @property
-    def x(self) -> Tuple[str, F64]: ...
+    def x(self) -> Tuple[str, _F64]: ...
     @property
-    def y(self) -> Tuple[str, F64]: ...
+    def y(self) -> Tuple[str, _F64]: ...
     def query(self, **kwargs: float) -> Dict[str, Any]:
         """``raygait envelope query --json``: a point by the axes' names,
         optionally with ``theta_max_deg=``, ``amplitude_mm=`` or ``value=``."""
@@ -221,6 +304,7 @@ class Envelope:
         """The envelope file's object."""
     def save(self, path: str) -> None:
         """Writes the envelope file."""
+    def _repr_html_(self) -> str: ...
 
 def envelope(
     request: str,

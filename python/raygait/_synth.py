@@ -7,7 +7,7 @@ import os
 from typing import Mapping, Optional, Sequence, Tuple, Union
 
 from ._answer import Answer, PathLike, _ask, _count, _gait_keys, _held_fit, _path
-from ._raygait import Error, Fit, Gait, Skeleton, Track
+from ._raygait import Fit, Gait, InvalidError, Skeleton, Track
 
 
 def skeleton_synth(
@@ -62,7 +62,7 @@ def _fin_keys(skel: Union[Skeleton, PathLike], max_rest_z: Optional[float],
     its own) or a joint table's path, read with the options given."""
     if isinstance(skel, Skeleton):
         if max_rest_z is not None or allow_crossing_radials:
-            raise Error(
+            raise InvalidError(
                 "max_rest_z, allow_crossing_radials: a Skeleton in memory is already read; "
                 "give its path to read it with these options"
             )

@@ -3,14 +3,14 @@
 
 use crate::{lib, to_python};
 use numpy::ndarray::{Array2, Array3};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use raygait::analysis::report::SimulateSummary;
 use raygait::io::skeleton::{read_skeleton, skeleton_csv};
 use raygait::io::{fnv1a64, read};
 use raygait::model::kinematics::{evaluate, EvalOptions, Workspace};
 use raygait::model::regions::{Limits, RegionSet, Verdict as LibVerdict};
-use raygait::model::skeleton::SkeletonOptions;
+use raygait::model::skeleton::{JointRow, SkeletonOptions};
 use raygait::synth::skeleton::{generate, SynthParams};
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -27,8 +27,8 @@ pub struct Skeleton {
     /// The last workspace `simulate` used, lent to the next call with the
     /// same samples and options: repeated calls allocate nothing.
     spare: Mutex<Option<Workspace>>,
-    /// The links (n_links, 2), made once: every simulation shares it.
-    links: Py<PyArray2<f64>>,
+    /// The links (n_links, 2) as int64, made once: every simulation shares it.
+    links: Py<PyArray2<i64>>,
 }
 
 impl Skeleton {
@@ -40,12 +40,15 @@ impl Skeleton {
         checksum: u64,
         warnings: Vec<String>,
     ) -> PyResult<Skeleton> {
-        let pairs = inner
+        let pairs: Vec<i64> = inner
             .links()
             .iter()
-            .flat_map(|k| [k.radial as f64, k.joint as f64])
+            .flat_map(|k| [k.radial as i64, k.joint as i64])
             .collect();
-        let links = array2(py, pairs, 2)?;
+        let rows = pairs.len() / 2;
+        let links = Array2::from_shape_vec((rows, 2), pairs)
+            .map_err(|e| crate::invalid(format!("array shape: {e}")))?
+            .into_pyarray(py);
         links.readwrite().make_nonwriteable();
         Ok(Skeleton {
             inner,
@@ -77,6 +80,54 @@ impl Skeleton {
         Skeleton::new(py, inner, path, checksum, warnings)
     }
 
+    /// A skeleton of rest joints in memory: an (n, 5) array-like of rows
+    /// radial, joint, x, y, z (mm), as `joints` gives them and a joint
+    /// table holds (radial and joint whole numbers >= 0). Checked as a file
+    /// is (`max_rest_z` as in `from_csv`); rows are counted from 1 in
+    /// errors.
+    #[staticmethod]
+    #[pyo3(signature = (joints, max_rest_z=None))]
+    fn from_arrays(
+        py: Python<'_>,
+        joints: &Bound<'_, PyAny>,
+        max_rest_z: Option<f64>,
+    ) -> PyResult<Skeleton> {
+        let a: PyReadonlyArray2<f64> = crate::float_array(joints)?.extract()?;
+        let a = a.as_array();
+        if a.ncols() != 5 {
+            return Err(crate::invalid(format!(
+                "joints: {} columns, expected 5 (radial, joint, x, y, z)",
+                a.ncols()
+            )));
+        }
+        let index = |v: f64, what: &str, row: usize| {
+            if v.fract() == 0.0 && (0.0..=u32::MAX as f64).contains(&v) {
+                Ok(v as u32)
+            } else {
+                Err(crate::invalid(format!(
+                    "joints row {row}: {what} {v} is not a whole number >= 0"
+                )))
+            }
+        };
+        let mut rows = Vec::with_capacity(a.nrows());
+        for (i, r) in a.rows().into_iter().enumerate() {
+            rows.push(JointRow {
+                radial: index(r[0], "radial", i + 1)?,
+                joint: index(r[1], "joint", i + 1)?,
+                position: nalgebra::Point3::new(r[2], r[3], r[4]),
+                line: i + 1,
+            });
+        }
+        let source = PathBuf::from("<arrays>");
+        let opts = SkeletonOptions {
+            max_rest_z,
+            ..SkeletonOptions::default()
+        };
+        let (inner, warnings) = lib(raygait::Skeleton::from_rows(&rows, &source, opts))?;
+        let checksum = fnv1a64(skeleton_csv(&inner, &[]).as_bytes());
+        Skeleton::new(py, inner, source, checksum, warnings)
+    }
+
     /// The synthetic skeleton of `name`: `cownose` or `atlantic` (the
     /// first-wave skeletons, as `raygait skeleton synth --preset` makes
     /// them), `reconstructed_cownose` or `reconstructed_atlantic` (the
@@ -85,7 +136,7 @@ impl Skeleton {
     fn synth(py: Python<'_>, name: &str) -> PyResult<Skeleton> {
         let name = name.trim().to_lowercase();
         let params = SynthParams::preset(&name).ok_or_else(|| {
-            crate::Error::new_err(format!(
+            crate::invalid(format!(
                 "`{name}`: no synthetic skeleton of that name (use cownose or atlantic for the first-wave skeletons, reconstructed_cownose or reconstructed_atlantic for the shipped ones)"
             ))
         })?;
@@ -172,7 +223,7 @@ pub(crate) fn array2(
 ) -> PyResult<Bound<'_, PyArray2<f64>>> {
     let rows = data.len().checked_div(cols).unwrap_or(0);
     let a = Array2::from_shape_vec((rows, cols), data)
-        .map_err(|e| crate::Error::new_err(format!("array shape: {e}")))?;
+        .map_err(|e| crate::invalid(format!("array shape: {e}")))?;
     Ok(a.into_pyarray(py))
 }
 
@@ -236,11 +287,14 @@ impl Gait {
 
 #[pymethods]
 impl Gait {
-    /// A gait; checked (finite, theta_max >= 0) when it is used.
+    /// A gait, checked here: finite, within the model's domain
+    /// (`raygait::Gait::validate`); an `InvalidError` (a ValueError) if not.
     #[new]
     #[pyo3(signature = (theta_max_deg, nc, ns, delta_deg, phase=0.0))]
-    fn new(theta_max_deg: f64, nc: f64, ns: f64, delta_deg: f64, phase: f64) -> Gait {
-        Gait::new_deg(theta_max_deg, nc, ns, delta_deg, phase)
+    fn new(theta_max_deg: f64, nc: f64, ns: f64, delta_deg: f64, phase: f64) -> PyResult<Gait> {
+        let g = Gait::new_deg(theta_max_deg, nc, ns, delta_deg, phase);
+        lib(g.lib().validate())?;
+        Ok(g)
     }
 
     /// The gait as a dict (keys as the constructor's).
@@ -325,10 +379,13 @@ pub struct Simulation {
     /// Peak strain per link (n_links,), fractions.
     #[pyo3(get)]
     peak_strain: Py<PyArray1<f64>>,
-    /// Links (n_links, 2): radial r and joint s of link (r,s)-(r+1,s)
-    /// (read-only: the skeleton's own array).
+    /// Links (n_links, 2), int64: radial r and joint s of link
+    /// (r,s)-(r+1,s) (read-only: the skeleton's own array).
     #[pyo3(get)]
-    links: Py<PyArray2<f64>>,
+    links: Py<PyArray2<i64>>,
+    /// The skeleton simulated.
+    #[pyo3(get)]
+    skeleton: Py<Skeleton>,
     summary: SimulateSummary,
 }
 
@@ -349,6 +406,15 @@ impl Simulation {
     /// The summary, as `raygait simulate --json` prints it.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_python(py, &self.summary)
+    }
+
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "text")
+    }
+
+    /// A table of the numbers and an inline SVG, for Jupyter.
+    fn _repr_html_(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "html")
     }
 }
 
@@ -386,9 +452,10 @@ fn simulate(
     py: Python<'_>,
     skel: PyRef<'_, Skeleton>,
     gait: PyRef<'_, Gait>,
-    steps: usize,
+    steps: i64,
     positions: bool,
 ) -> PyResult<Simulation> {
+    let steps = crate::count("steps", steps)?;
     let (sk, gait) = (&*skel, gait.lib());
     let s = &sk.inner;
     let (ws, summary) = py.detach(|| {
@@ -410,7 +477,7 @@ fn simulate(
             }
         }
         let p = Array3::from_shape_vec((n, joints, 3), p)
-            .map_err(|e| crate::Error::new_err(format!("array shape: {e}")))?;
+            .map_err(|e| crate::invalid(format!("array shape: {e}")))?;
         let e = (0..n)
             .flat_map(|k| (0..links.len()).map(move |l| (k, l)))
             .map(|(k, l)| ws.strain(k, l))
@@ -423,11 +490,13 @@ fn simulate(
         (None, None)
     };
     give_back(sk, ws);
+    let shared_links = sk.links.clone_ref(py);
     Ok(Simulation {
         positions: pos,
         strain,
         peak_strain: peak.into_pyarray(py).unbind(),
-        links: sk.links.clone_ref(py),
+        links: shared_links,
+        skeleton: skel.into(),
         summary,
     })
 }
@@ -436,6 +505,7 @@ fn simulate(
 #[pyclass(module = "raygait", frozen)]
 pub struct Verdict {
     inner: LibVerdict,
+    level: f64,
 }
 
 #[pymethods]
@@ -462,6 +532,21 @@ impl Verdict {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_python(py, &self.inner)
     }
+
+    /// The level k the limits were taken at (mean - k SD for a normal law).
+    #[getter]
+    fn level(&self) -> f64 {
+        self.level
+    }
+
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "text")
+    }
+
+    /// A table of the numbers and an inline SVG, for Jupyter.
+    fn _repr_html_(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "html")
+    }
 }
 
 /// Judges `gait` on `skel` against `regions`: each link's limit is its
@@ -476,8 +561,9 @@ fn verdict(
     gait: PyRef<'_, Gait>,
     regions: PyRef<'_, Regions>,
     level: f64,
-    steps: usize,
+    steps: i64,
 ) -> PyResult<Verdict> {
+    let steps = crate::count("steps", steps)?;
     let (sk, set, gait) = (&*skel, &regions.inner, gait.lib());
     let s = &sk.inner;
     py.detach(|| {
@@ -485,7 +571,7 @@ fn verdict(
         let limits = lib(Limits::new(s, set, level))?;
         let inner = LibVerdict::new(s, &ws, &limits);
         give_back(sk, ws);
-        Ok(Verdict { inner })
+        Ok(Verdict { inner, level })
     })
 }
 

@@ -55,6 +55,35 @@ impl MaxAmp {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_python(py, &self.answer)
     }
+
+    /// Whether the search found the maximum (`status == "solved"`).
+    #[getter]
+    fn success(&self) -> bool {
+        self.answer.report.status == raygait::analysis::maxamp::Status::Solved
+    }
+
+    /// How the search ended, in words.
+    #[getter]
+    fn message(&self) -> &'static str {
+        use raygait::analysis::maxamp::Status;
+        match self.answer.report.status {
+            Status::Solved => "the largest feasible amplitude was found to the tolerance",
+            Status::MaxIterations => {
+                "an iteration limit came first: the answer is the best feasible gait found"
+            }
+            Status::Infeasible => "no gait within the bounds satisfies the limits",
+            Status::NumericalError => "the model gave a non-finite value or a QP solve failed",
+        }
+    }
+
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "text")
+    }
+
+    /// A table of the numbers and an inline SVG, for Jupyter.
+    fn _repr_html_(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "html")
+    }
 }
 
 /// The largest feasible amplitude; called by `raygait.maxamp`, which
@@ -160,7 +189,7 @@ impl Envelope {
                 "amplitude" | "amplitude_mm" => &mut q.amplitude,
                 "value" => &mut q.value,
                 _ => {
-                    return Err(crate::Error::new_err(format!(
+                    return Err(crate::invalid(format!(
                         "`{key}` is not an axis of this envelope or a demand: use nc, ns, delta_deg, theta_max_deg, amplitude_mm or value"
                     )))
                 }
@@ -197,6 +226,15 @@ impl Envelope {
     fn save(&self, path: PathBuf) -> PyResult<()> {
         let text = lib(self.inner.to_json())?;
         lib(raygait::io::write_atomic(&path, text.as_bytes()))
+    }
+
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "text")
+    }
+
+    /// A table of the numbers and an inline SVG, for Jupyter.
+    fn _repr_html_(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "html")
     }
 }
 

@@ -3,11 +3,13 @@
 
 use crate::fin::{Gait, Regions, Skeleton};
 use crate::{lib, to_python, Raised};
-use numpy::{IntoPyArray, PyArray1};
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
-use raygait::analysis::fit::{FitCurves, FitOutcome, FitProgress, FitStep};
-use raygait::io::track::{parse_dlc, parse_tidy, read_track};
-use raygait::model::track::{DlcConfig, DlcOptions};
+use raygait::analysis::fit::{FitCurves, FitOutcome, FitProgress, FitStatus, FitStep};
+use raygait::io::track::{
+    parse_tidy, parse_track_with, read_track, read_track_with, tidy_from_columns,
+};
+use raygait::model::track::DlcConfig;
 use raygait::request::fit::FitRequest;
 use raygait::request::{Place, Request};
 use std::collections::BTreeMap;
@@ -40,6 +42,36 @@ impl Track {
         })
     }
 
+    /// A track of columns in memory: `t` (s), `station` (chord fractions),
+    /// `z` (mm) and optionally `likelihood`, each a 1-D array-like of one
+    /// length (read as float64, no text in between); NaN z or likelihood is
+    /// a missing sample. `source` names it in errors, rows counted from 1.
+    #[staticmethod]
+    #[pyo3(signature = (t, station, z, likelihood=None, source="<arrays>"))]
+    fn from_arrays(
+        t: &Bound<'_, PyAny>,
+        station: &Bound<'_, PyAny>,
+        z: &Bound<'_, PyAny>,
+        likelihood: Option<&Bound<'_, PyAny>>,
+        source: &str,
+    ) -> PyResult<Track> {
+        let col = |a: &Bound<'_, PyAny>| -> PyResult<Vec<f64>> {
+            let a: PyReadonlyArray1<f64> = crate::float_array(a)?.extract()?;
+            Ok(a.as_slice()?.to_vec())
+        };
+        let (t, station, z) = (col(t)?, col(station)?, col(z)?);
+        let likelihood = likelihood.map(col).transpose()?;
+        Ok(Track {
+            inner: lib(tidy_from_columns(
+                &t,
+                &station,
+                &z,
+                likelihood.as_deref(),
+                Path::new(source),
+            ))?,
+        })
+    }
+
     /// Parses DeepLabCut CSV text; `source` names it in errors. Options:
     /// see [`dlc_options`].
     #[staticmethod]
@@ -52,7 +84,7 @@ impl Track {
     ) -> PyResult<Track> {
         let opts = dlc_options(config, options_json)?;
         Ok(Track {
-            inner: lib(parse_dlc(text, Path::new(source), &opts))?,
+            inner: lib(parse_track_with(text, Path::new(source), Some(&opts)))?,
         })
     }
 
@@ -66,7 +98,7 @@ impl Track {
     ) -> PyResult<Track> {
         let opts = dlc_options(config, options_json)?;
         Ok(Track {
-            inner: lib(read_track(&path, Some(&opts)))?,
+            inner: lib(read_track_with(&path, Some(&opts)))?,
         })
     }
 
@@ -132,21 +164,25 @@ impl Track {
 }
 
 /// DeepLabCut options: those of the sidecar `config` (a TOML path)
-/// overridden by `options_json` (a JSON object with the sidecar's keys).
-fn dlc_options(config: Option<PathBuf>, options_json: &str) -> PyResult<DlcOptions> {
+/// overridden by `options_json` (a JSON object with the sidecar's keys),
+/// unchecked: the reader names every missing one at once.
+fn dlc_options(config: Option<PathBuf>, options_json: &str) -> PyResult<DlcConfig> {
     let over: DlcConfig = serde_json::from_str(options_json)
-        .map_err(|e| crate::Error::new_err(format!("DeepLabCut options: {e}")))?;
+        .map_err(|e| crate::invalid(format!("DeepLabCut options: {e}")))?;
     let base = match config {
         Some(p) => lib(DlcConfig::read(&p))?,
         None => DlcConfig::default(),
     };
-    lib(base.overridden_by(over).resolve())
+    Ok(base.overridden_by(over))
 }
 
 /// A fitted gait.
 #[pyclass(module = "raygait", frozen)]
 pub struct Fit {
     outcome: FitOutcome,
+    /// The skeleton and track it was fitted to, for `_repr_html_`'s figure.
+    skel: Py<Skeleton>,
+    track: Py<Track>,
 }
 
 #[pymethods]
@@ -188,6 +224,64 @@ impl Fit {
         self.outcome.report.fit.feasible
     }
 
+    /// Whether the fit converged and explains the data
+    /// (`status == "converged"`), as SciPy's `OptimizeResult.success`.
+    #[getter]
+    fn success(&self) -> bool {
+        self.outcome.report.fit.status == FitStatus::Converged
+    }
+
+    /// How the fit ended, in words, then the fit's warnings (one a line).
+    #[getter]
+    fn message(&self) -> String {
+        let fit = &self.outcome.report.fit;
+        let head = match fit.status {
+            FitStatus::Converged => "converged: a stationary point that explains the data",
+            FitStatus::PoorFit => "poor fit: the solver converged but the residual is far above the data's noise, or the period sits on a bound",
+            FitStatus::MaxIterations => "the iteration limit came first (raise max_iters)",
+            FitStatus::Stalled => "the run ended without converging",
+            FitStatus::NumericalError => "the step QP failed repeatedly",
+            FitStatus::Infeasible => "no gait within the strain limits was found",
+        };
+        std::iter::once(head.to_string())
+            .chain(self.outcome.report.warnings.iter().cloned())
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
+    /// Solver iterations of the returned run (SciPy's `nit`).
+    #[getter]
+    fn nit(&self) -> u64 {
+        self.outcome.report.fit.iterations
+    }
+
+    /// The fit's warnings (poorly identified unknowns, bounds reached...).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.outcome.report.warnings.clone()
+    }
+
+    /// The skeleton it was fitted to.
+    #[getter]
+    fn skeleton(&self, py: Python<'_>) -> Py<Skeleton> {
+        self.skel.clone_ref(py)
+    }
+
+    /// The track it was fitted to.
+    #[getter]
+    fn track(&self, py: Python<'_>) -> Py<Track> {
+        self.track.clone_ref(py)
+    }
+
+    fn __repr__(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "text")
+    }
+
+    /// A table of the numbers and an inline SVG, for Jupyter.
+    fn _repr_html_(slf: &Bound<'_, Self>) -> PyResult<String> {
+        crate::shown(slf.as_any(), "html")
+    }
+
     /// The report, as `raygait fit --json` prints it.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_python(py, &self.outcome.report)
@@ -204,8 +298,9 @@ impl Fit {
         py: Python<'py>,
         skel: PyRef<'_, Skeleton>,
         track: PyRef<'_, Track>,
-        points: usize,
+        points: i64,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let points = crate::count("points", points)?;
         let c = lib(FitCurves::new(
             &skel.inner,
             &track.inner,
@@ -263,6 +358,8 @@ fn fit(
     }
     Ok(Fit {
         outcome: lib(outcome)?.answer.outcome,
+        skel: skel.into(),
+        track: track.into(),
     })
 }
 

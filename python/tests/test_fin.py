@@ -71,9 +71,9 @@ def test_simulate_matches_cli_summary_and_tables(tmp_path):
     assert sim.up_down_ratio == j["up_down_ratio"]
     assert sim.peak_strain.max() == j["peak_strain"]
     links = read_csv_rows(links_csv)
-    assert_array(sim.links, (len(links), 2))
+    assert sim.links.shape == (len(links), 2) and sim.links.dtype == np.int64
     assert_array(sim.peak_strain, (len(links),))
-    np.testing.assert_array_equal(sim.links, [[float(r["radial"]), float(r["joint"])] for r in links])
+    np.testing.assert_array_equal(sim.links, [[int(r["radial"]), int(r["joint"])] for r in links])
     np.testing.assert_array_equal(sim.peak_strain, [float(r["peak_strain"]) for r in links])
     n_joints = skel.joints.shape[0]
     assert_array(sim.positions, (40, n_joints, 3))

@@ -396,7 +396,7 @@ impl DlcConfig {
              Python config=FILE); docs/guide-deeplabcut.md says how to measure each. \
              A sidecar to fill in:\n{}",
             missing.join(", "),
-            self.template(parts)
+            self.template(parts).trim_end()
         )
     }
 
