@@ -27,7 +27,7 @@ pub struct FitRequest {
     #[serde(flatten)]
     pub fin: Fin,
     /// Track: tidy CSV (`t,station,z`, z in mm) or DeepLabCut CSV.
-    #[arg(long, required = true)]
+    #[arg(long, required_unless_present = "track_dir")]
     pub track: Option<PathBuf>,
     /// How to read a DeepLabCut track.
     #[command(flatten)]

@@ -27,6 +27,7 @@ mod pieces;
 mod place;
 
 pub mod fit;
+pub mod fit_batch;
 pub mod global;
 pub mod hydro;
 pub mod irjp;

@@ -523,3 +523,89 @@ fn a_missing_track_prints_its_os_error_once() {
     let text = std::io::Error::from_raw_os_error(2).to_string();
     assert_eq!(err.matches(&text).count(), 1, "{err}");
 }
+
+#[test]
+fn a_track_folder_is_fitted_video_by_video_and_a_broken_one_is_a_row_with_its_error() {
+    let dir = temp_dir("track-dir");
+    let videos = dir.join("videos");
+    std::fs::create_dir_all(&videos).expect("folder");
+    let tidy = shipped("data/tracks/cownose.csv");
+    std::fs::copy(&tidy, videos.join("a.csv")).expect("copy");
+    std::fs::write(videos.join("b.csv"), "t,station,z\n0,0.5,oops\n").expect("broken");
+    std::fs::write(videos.join("c.h5"), b"\x89HDF\r\n\x1a\n\0").expect("h5");
+    let (code, out, err) = raygait(
+        &[
+            "fit",
+            "--skeleton",
+            &shipped("data/skeletons/cownose.csv").display().to_string(),
+            "--period",
+            "1",
+            "--track-dir",
+            "videos",
+            "--out",
+            "fits",
+        ],
+        Some(&dir),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("3 videos: 1 converged, 2 could not be fitted"),
+        "{out}"
+    );
+    let csv = std::fs::read_to_string(dir.join("fits/fits.csv")).expect("fits.csv");
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let header: Vec<String> = reader
+        .headers()
+        .expect("header")
+        .iter()
+        .map(String::from)
+        .collect();
+    for col in [
+        "file",
+        "status",
+        "error",
+        "theta_max_deg",
+        "nc",
+        "ns",
+        "delta_deg",
+        "phase",
+        "nrmse",
+    ] {
+        assert!(header.iter().any(|h| h == col), "{col} in {header:?}");
+    }
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.expect("row")).collect();
+    let col = |name: &str| header.iter().position(|h| h == name).expect("column");
+    assert_eq!(rows.len(), 3);
+    assert_eq!(&rows[0][col("file")], "a.csv");
+    assert_eq!(&rows[0][col("error")], "");
+    assert!(rows[1][col("error")].contains("oops"), "{:?}", &rows[1]);
+    assert!(
+        rows[2][col("error")].contains("save_as_csv=True"),
+        "{:?}",
+        &rows[2]
+    );
+    // The batch's row is the single fit's answer.
+    let (code, one, err) = raygait(
+        &[
+            "fit",
+            "--skeleton",
+            &shipped("data/skeletons/cownose.csv").display().to_string(),
+            "--period",
+            "1",
+            "--track",
+            "videos/a.csv",
+            "--json",
+        ],
+        Some(&dir),
+    );
+    assert_eq!(code, 0, "{err}");
+    let one: serde_json::Value = serde_json::from_str(&one).expect("json");
+    for name in ["theta_max_deg", "nc", "nrmse"] {
+        let got: f64 = rows[0][col(name)].parse().expect("a number");
+        assert_eq!(got, one[name].as_f64().expect("number"), "{name}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("fits/fits.json")).expect("json"))
+            .expect("valid");
+    assert_eq!(json.as_array().map(Vec::len), Some(3));
+}
