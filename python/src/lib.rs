@@ -63,7 +63,10 @@ fn add_error_classes(m: &Bound<'_, PyModule>) -> PyResult<()> {
         if theirs == "OSError" {
             // The message is the CLI's, not OSError's "[Errno N] ...", even
             // with errno and filename set.
-            body.set_item("__str__", builtins.getattr("BaseException")?.getattr("__str__")?)?;
+            body.set_item(
+                "__str__",
+                builtins.getattr("BaseException")?.getattr("__str__")?,
+            )?;
         }
         let class = builtins.getattr("type")?.call1((name, bases, body))?;
         m.add(name, class)?;
