@@ -440,12 +440,13 @@ pub struct DlcSpec {
 
 impl DlcSpec {
     /// Reads the track at `path` (resolved at `at`) with these options: a
-    /// DeepLabCut file with its options, or a tidy one, whose likelihood
-    /// column a lone `likelihood_cutoff` applies to.
+    /// DeepLabCut file with its options (every missing one named at once,
+    /// [`crate::io::track::read_track_with`]), or a tidy one, whose
+    /// likelihood column a lone `likelihood_cutoff` applies to.
     pub fn read(&self, at: &Place, path: &Path) -> Result<crate::model::track::Track> {
         match self.tidy_cutoff() {
             Some(cutoff) => crate::io::track::read_track(path, None)?.with_cutoff(cutoff),
-            None => crate::io::track::read_track(path, self.resolve(at)?.as_ref()),
+            None => crate::io::track::read_track_with(path, self.merged(at)?.as_ref()),
         }
     }
 
@@ -461,6 +462,12 @@ impl DlcSpec {
     /// The merged, resolved DeepLabCut options, when any was given (a
     /// lone likelihood cutoff is a tidy track's, see [`DlcSpec::read`]).
     pub fn resolve(&self, at: &Place) -> Result<Option<crate::model::track::DlcOptions>> {
+        self.merged(at)?.map(|c| c.resolve()).transpose()
+    }
+
+    /// The sidecar's options overridden by the flags, unchecked (see
+    /// [`crate::io::track::read_track_with`]), when any was given.
+    pub fn merged(&self, at: &Place) -> Result<Option<crate::model::track::DlcConfig>> {
         use crate::model::track::DlcConfig;
         if *self == DlcSpec::default() || self.tidy_cutoff().is_some() {
             return Ok(None);
@@ -489,6 +496,6 @@ impl DlcSpec {
             individual: self.dlc_individual.clone(),
             stations,
         });
-        merged.resolve().map(Some)
+        Ok(Some(merged))
     }
 }
