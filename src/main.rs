@@ -70,6 +70,10 @@ enum Command {
     /// First-order hydrodynamics of one gait: strip-theory thrust, power,
     /// Froude efficiency and Strouhal number at a speed and frequency.
     Hydro(Box<cli::hydro::HydroArgs>),
+    /// One gait on one fin as a self-contained HTML report: the fin moving
+    /// in 3-D, the fit, the verdict with its probability, the headroom, the
+    /// flow, the strain map and the provenance (DIR/report.html).
+    Report(Box<cli::report::ReportArgs>),
     /// Track tools: synthetic tracks, reading a track.
     #[command(subcommand)]
     Track(cli::track::TrackCmd),
@@ -97,6 +101,7 @@ fn main() -> ExitCode {
         Command::Sensitivity(c) => cli::sensitivity::run(c),
         Command::Fit(a) => cli::fit::run(*a),
         Command::Hydro(a) => cli::hydro::run(*a),
+        Command::Report(a) => cli::report::run(*a),
         Command::Track(c) => cli::track::run(c),
     };
     match result {

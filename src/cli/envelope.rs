@@ -3,6 +3,7 @@
 
 use clap::{Args, Subcommand};
 use raygait::request::envelope::query::EnvelopeQueryRequest;
+use raygait::request::envelope::report::EnvelopeReportRequest;
 use raygait::request::envelope::sweep::write_outputs;
 use raygait::request::envelope::{best_line, EnvelopeRequest};
 use std::path::PathBuf;
@@ -26,6 +27,10 @@ enum EnvelopeCmd {
     /// theta_max and amplitude at a point (and whether a gait is feasible),
     /// or, without a point, the region that reaches a demand.
     Query(QueryArgs),
+    /// A saved envelope as a self-contained HTML page: a heat map to hover
+    /// and click, and the fin moving in 3-D with the clicked cell's gait
+    /// (DIR/report.html).
+    Report(ReportArgs),
 }
 
 /// A sweep: the envelope request, written to `out/envelope` unless
@@ -61,11 +66,22 @@ struct QueryArgs {
     json: bool,
 }
 
+#[derive(Args)]
+#[command(mut_arg("out", |a| a.required(true).help("Write DIR/report.html")))]
+struct ReportArgs {
+    #[command(flatten)]
+    request: EnvelopeReportRequest,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
 /// Runs `envelope` and its subcommands.
 pub fn run(a: EnvelopeArgs) -> anyhow::Result<ExitCode> {
     match a.cmd {
         Some(EnvelopeCmd::Merge(m)) => merge(m),
         Some(EnvelopeCmd::Query(q)) => query(q),
+        Some(EnvelopeCmd::Report(r)) => super::answer(&r.request, r.json),
         None => sweep(a.sweep),
     }
 }

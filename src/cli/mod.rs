@@ -12,6 +12,7 @@ pub mod irjp;
 pub mod limits;
 pub mod maxamp;
 pub mod progress;
+pub mod report;
 pub mod rigidity;
 pub mod sensitivity;
 pub mod simulate;

@@ -99,15 +99,22 @@ pub fn save(fig: &impl Figure, base: &Path, size: (u32, u32)) -> Result<[PathBuf
 pub fn render(fig: &impl Figure, base: &Path, size: (u32, u32)) -> Result<[(PathBuf, Vec<u8>); 2]> {
     let svg_path = base.with_extension("svg");
     let png_path = base.with_extension("png");
-    register_font(&svg_path)?;
+    let svg = render_svg(fig, &svg_path, size)?;
+    let png = render_png(fig, size).map_err(|e| Error::plot(&png_path, e))?;
+    Ok([(svg_path, svg.into_bytes()), (png_path, png)])
+}
+
+/// Draws `fig` at `size` pixels as SVG text (for a page that inlines it);
+/// `name` labels errors.
+pub fn render_svg(fig: &impl Figure, name: &Path, size: (u32, u32)) -> Result<String> {
+    register_font(name)?;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        fig.draw(&root).map_err(|e| Error::plot(&svg_path, e))?;
-        root.present().map_err(|e| Error::plot(&svg_path, de(e)))?;
+        fig.draw(&root).map_err(|e| Error::plot(name, e))?;
+        root.present().map_err(|e| Error::plot(name, de(e)))?;
     }
-    let png = render_png(fig, size).map_err(|e| Error::plot(&png_path, e))?;
-    Ok([(svg_path, svg.into_bytes()), (png_path, png)])
+    Ok(svg)
 }
 
 /// Draws `fig` into an RGB buffer of `size` pixels and encodes it as PNG.

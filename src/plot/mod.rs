@@ -11,6 +11,7 @@
 pub mod deformed;
 pub mod envelope;
 pub mod fit;
+pub mod html;
 pub mod kit;
 pub mod pareto;
 pub mod rigidity;

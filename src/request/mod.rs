@@ -32,6 +32,7 @@ pub mod hydro;
 pub mod irjp;
 pub mod limits;
 pub mod maxamp;
+pub mod report;
 pub mod rigidity;
 pub mod sensitivity;
 pub mod simulate;

@@ -61,6 +61,15 @@ impl Place {
         self
     }
 
+    /// This place's inputs in memory, without its problem file: a request
+    /// run inside another there writes no report folder of its own.
+    pub(crate) fn in_memory(&self) -> Place {
+        Place {
+            file: None,
+            ..self.clone()
+        }
+    }
+
     /// The request's skeleton: the one in memory, or its file read (with
     /// its warnings as `warning: ...` lines).
     pub fn skeleton(&self, fin: &Fin) -> Result<(Skeleton, Vec<String>)> {

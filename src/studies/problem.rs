@@ -14,7 +14,7 @@ use crate::request::{
 };
 use crate::request::{
     envelope::query::EnvelopeQueryRequest, envelope::EnvelopeRequest, irjp::IrjpRequest,
-    limits::LimitsRequest, pareto::ParetoRequest, rigidity::RigidityRequest,
+    limits::LimitsRequest, pareto::ParetoRequest, report::ReportRequest, rigidity::RigidityRequest,
     skeleton_synth::SkeletonSynthRequest, track_synth::TrackSynthRequest,
 };
 use crate::solvers::progress::{quiet, OnProgress};
@@ -41,6 +41,10 @@ pub enum Problem {
     /// Morris effects over gait and IRJP factors (read by [`crate::request::from_toml`]).
     #[serde(skip)]
     Morris(MorrisRequest),
+    /// One gait on one fin as an HTML report (read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Report(Box<ReportRequest>),
     /// Every skeleton under every species' inputs (see [`crate::studies::swap`]).
     Swap(crate::studies::swap::SwapProblem),
     /// Tensile records to regional failure limits (read by
@@ -126,6 +130,7 @@ pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
         Some(EnvelopeRequest::KIND) => Problem::Envelope(Box::new(request::from_toml(text, file)?)),
         Some(EnvelopeQueryRequest::KIND) => Problem::EnvelopeQuery(request::from_toml(text, file)?),
         Some(ParetoRequest::KIND) => Problem::Pareto(Box::new(request::from_toml(text, file)?)),
+        Some(ReportRequest::KIND) => Problem::Report(Box::new(request::from_toml(text, file)?)),
         _ => {
             let study = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
             refuse_unknown_study_keys(&study, text, file)?;
@@ -199,6 +204,7 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Coverage(p) => crate::studies::coverage::run_coverage(&lp.file, p, progress),
         Problem::EnvelopeQuery(r) => run_request(lp, r, progress),
         Problem::Pareto(r) => run_request(lp, r.as_ref(), progress),
+        Problem::Report(r) => run_request(lp, r.as_ref(), progress),
     }
 }
 
@@ -224,6 +230,7 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
         Problem::Envelope(r) => request_json(lp, r.as_ref()),
         Problem::EnvelopeQuery(r) => request_json(lp, r),
         Problem::Pareto(r) => request_json(lp, r.as_ref()),
+        Problem::Report(r) => request_json(lp, r.as_ref()),
         Problem::Findings(p) => {
             let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
             Ok((crate::studies::experiments::json(&report)?, Vec::new()))
@@ -233,7 +240,7 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
             None,
             InputError::other(
                 None,
-                "`run --json` prints the report of the request kinds (simulate, hydro, fit, maxamp, limits, rigidity, irjp, skeleton_synth, track_synth, sensitivity, sobol, morris, envelope, envelope_query, pareto) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
+                "`run --json` prints the report of the request kinds (simulate, hydro, fit, maxamp, limits, rigidity, irjp, skeleton_synth, track_synth, sensitivity, sobol, morris, envelope, envelope_query, pareto, report) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
             ),
         )),
     }

@@ -666,12 +666,12 @@ impl Envelope {
             .count()
     }
 
-    /// The gaits of the solved cells at their best value (the objective's,
-    /// or the largest amplitude's), degrees at the edge as
-    /// [`crate::model::gait::GaitDeg`].
-    pub fn best_gaits(&self) -> Vec<GaitDeg> {
+    /// The gait of `cell` at theta_max `theta` (deg): its axes' values,
+    /// the fixed inputs, delta tied by the ratio when it is, degrees at the
+    /// edge as [`crate::model::gait::GaitDeg`].
+    pub fn cell_gait(&self, cell: &Cell, theta: f64) -> GaitDeg {
         let c = &self.config;
-        let value = |p: Param, cell: &Cell, theta: f64| {
+        let value = |p: Param| {
             if p == c.x.param {
                 cell.x
             } else if p == c.y.param {
@@ -682,21 +682,28 @@ impl Envelope {
                 c.fixed.get(p.name()).copied().unwrap_or(0.0)
             }
         };
+        GaitDeg {
+            theta_max_deg: theta,
+            nc: value(Param::Nc),
+            ns: value(Param::Ns),
+            delta_deg: value(Param::Delta),
+            phase: c.fixed.get("phase").copied().unwrap_or(0.0),
+        }
+    }
+
+    /// The gaits of the solved cells at their best value (the objective's,
+    /// or the largest amplitude's).
+    pub fn best_gaits(&self) -> Vec<GaitDeg> {
+        let hydro = self.config.objective.is_hydro();
         self.cells
             .iter()
             .filter_map(|cell| {
-                let theta = if c.objective.is_hydro() {
+                let theta = if hydro {
                     cell.theta_at_best_deg
                 } else {
                     cell.theta_at_max_amplitude_deg
                 }?;
-                Some(GaitDeg {
-                    theta_max_deg: theta,
-                    nc: value(Param::Nc, cell, theta),
-                    ns: value(Param::Ns, cell, theta),
-                    delta_deg: value(Param::Delta, cell, theta),
-                    phase: c.fixed.get("phase").copied().unwrap_or(0.0),
-                })
+                Some(self.cell_gait(cell, theta))
             })
             .collect()
     }

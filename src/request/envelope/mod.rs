@@ -4,6 +4,7 @@
 //! from a saved envelope without simulating ([`query`]).
 
 pub mod query;
+pub mod report;
 pub mod sweep;
 
 use super::lists::{Assign, SpaceArgs};
