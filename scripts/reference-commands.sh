@@ -13,6 +13,7 @@ maxamp
 envelope
 envelope merge
 envelope query
+envelope report
 irjp
 sensitivity
 sensitivity local
@@ -29,7 +30,8 @@ track
 track synth
 track info
 hydro
-hydro pareto"
+hydro pareto
+report"
 echo "# Command reference"
 echo
 echo "Every command and its flags, exactly as \`raygait <command> --help\` prints"

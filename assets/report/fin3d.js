@@ -107,7 +107,7 @@
       .flat()
       .forEach(([x, y]) => { cx += x; cy += y; n += 1; });
     const target = new T.Vector3(cx / n, cy / n, 0);
-    const orbit = { az: -2.0, el: 0.32, dist: 1.9 * scene.chord_mm };
+    const orbit = { az: -0.9, el: 0.22, dist: 1.45 * scene.chord_mm };
 
     const state = {
       gait: null, phase: 0, playing: false, mode: "strain", range: [0, 1],

@@ -68,6 +68,7 @@ __all__ = [
     "pareto",
     "read_deeplabcut",
     "read_track",
+    "report",
     "rigidity",
     "sensitivity_local",
     "simulate",
@@ -445,6 +446,53 @@ def hydro(
         "gradient": bool(gradient),
     }
     return _ask("hydro", request, skel, fit=_held_fit(gait))
+
+
+def report(
+    skel: Skeleton,
+    regions: Regions,
+    *,
+    out: PathLike,
+    track: Union[Track, PathLike, Any, None] = None,
+    gait: Union[Fit, Gait, Mapping[str, float], PathLike, None] = None,
+    level: float = 0.0,
+    speed_m_s: Optional[float] = None,
+    frequency_hz: Optional[float] = None,
+    density_kg_m3: Optional[float] = None,
+    confidence: float = 0.9,
+    steps: int = 100,
+    color_by: str = "strain",
+    title: Optional[str] = None,
+) -> Answer:
+    """One gait on one fin as a self-contained HTML page, as ``raygait
+    report`` writes it: ``out/report.html`` with the fin moving in 3-D, the
+    fit (with a ``track``: a :class:`Track`, a tidy CSV path or a
+    DataFrame, whose gait is fitted), the verdict with the probability that
+    every region holds, the headroom at ``level`` and at ``confidence``,
+    the flow (with ``speed_m_s`` and ``frequency_hz``), the strain map and
+    the provenance. Give a ``track`` or a ``gait`` (a :class:`Fit`, a
+    :class:`Gait`, a mapping of the gait keys or a gait file).
+    ``to_dict()`` equals ``raygait report ... --json``.
+    """
+    request = {
+        "out": os.fspath(out),
+        "level": float(level),
+        "speed": None if speed_m_s is None else float(speed_m_s),
+        "frequency": None if frequency_hz is None else float(frequency_hz),
+        "density": None if density_kg_m3 is None else float(density_kg_m3),
+        "confidence": float(confidence),
+        "steps": _count("steps", steps),
+        "color_by": color_by,
+        "title": title,
+    }
+    held = None
+    if track is not None:
+        held = read_track(track)
+        request["track"] = "<Track>"
+    if gait is not None:
+        request.update(_gait_keys(gait))
+    text, notes = _raygait.report(json.dumps(request), skel, regions, held, _held_fit(gait))
+    return Answer("report", json.loads(text), notes)
 
 
 def feasible_probability(

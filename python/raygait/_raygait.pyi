@@ -246,5 +246,14 @@ def answer(
     :func:`raygait.limits`, :func:`raygait.rigidity`, :func:`raygait.irjp`,
     :func:`raygait.sensitivity_local`, :func:`raygait.sobol` and
     :func:`raygait.morris`."""
+def report(
+    request: str,
+    skel: Skeleton,
+    regions: Regions,
+    track: Optional[Track] = None,
+    fit: Optional[str] = None,
+) -> Tuple[str, List[str]]:
+    """Called by :func:`raygait.report`, which documents the request's keys:
+    the answer's JSON (``report --json``) and the run's notes."""
 def request_defaults(kind: str) -> str:
     """The default request of ``kind`` as JSON (the signatures' defaults)."""

@@ -9,6 +9,7 @@
 
 mod ask;
 mod fin;
+mod report;
 mod sweep;
 mod track;
 
@@ -81,5 +82,6 @@ fn _raygait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     fin::register(m)?;
     track::register(m)?;
     sweep::register(m)?;
+    report::register(m)?;
     Ok(())
 }

@@ -13,7 +13,7 @@ import json
 import pytest
 
 from browser import CANVAS_STATS, Browser, chromium, env_ci
-from conftest import COWNOSE, COWNOSE_REGIONS, cli, cli_json
+from conftest import COWNOSE, COWNOSE_REGIONS, ROOT, cli, cli_json
 
 if chromium() is None:
     if env_ci():
@@ -95,6 +95,8 @@ def test_report_has_its_sections(browser, opened):
 def test_report_canvas_is_webgl_and_not_blank(browser, opened):
     assert browser.js("document.getElementById('fin3d').tagName") == "CANVAS"
     assert browser.js("window.raygaitReport.player.renderer.getContext() instanceof WebGL2RenderingContext")
+    version = (ROOT / "assets" / "three" / "VERSION").read_text().split()[1]
+    assert browser.js("THREE.REVISION") == version.split(".")[1]
     stats = browser.js(CANVAS_STATS)
     assert stats["ink"] > 0.05, stats
     assert stats["colours"] > 8, stats

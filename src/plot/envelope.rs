@@ -21,7 +21,7 @@
 
 use crate::analysis::envelope::{table1, Envelope, EnvelopeConfig};
 use crate::analysis::maxamp::Objective;
-use crate::analysis::maxamp::Param;
+use crate::analysis::maxamp::{Param, Target};
 use crate::plot::kit::{
     de, headed, legend, tick_label, viridis, Chart, ColorBar, Figure, FONT, LARGE,
 };
@@ -376,25 +376,35 @@ impl Figure for Heatmap<'_> {
             ("Largest feasible θmax", "θmax (deg)", false),
             &self.env.theta_grid(),
         )?;
-        self.panel(&panels[1], objective_panel(c), &self.env.objective_grid())?;
+        let (title, unit, fine) = objective_panel(c);
+        self.panel(&panels[1], (&title, &unit, fine), &self.env.objective_grid())?;
         Ok(())
     }
 }
 
 /// The right panel's title, colour-bar label and tick style: the largest
-/// amplitude, or the best value of a hydro objective.
-fn objective_panel(c: &EnvelopeConfig) -> (&'static str, &'static str, bool) {
+/// amplitude at the envelope's target (where it is measured said in both),
+/// or the best value of a hydro objective.
+fn objective_panel(c: &EnvelopeConfig) -> (String, String, bool) {
+    let at = match c.target {
+        Target::Tip => "at the fin tip".to_string(),
+        Target::Station(s) => format!("at chord station {s}"),
+    };
     match c.objective {
         Objective::Amplitude => (
-            "Largest amplitude at the target",
-            "peak-to-peak (mm)",
+            format!("Largest peak-to-peak amplitude {at}"),
+            format!("peak-to-peak {at} (mm)"),
             false,
         ),
-        Objective::Thrust => ("Largest mean thrust", "mean thrust (N)", true),
-        Objective::Efficiency => ("Best Froude efficiency", "Froude efficiency", true),
+        Objective::Thrust => ("Largest mean thrust".into(), "mean thrust (N)".into(), true),
+        Objective::Efficiency => (
+            "Best Froude efficiency".into(),
+            "Froude efficiency".into(),
+            true,
+        ),
         Objective::ThrustPerPower => (
-            "Best thrust per input power",
-            "thrust per input power (N/W)",
+            "Best thrust per input power".into(),
+            "thrust per input power (N/W)".into(),
             true,
         ),
     }

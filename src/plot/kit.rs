@@ -263,10 +263,20 @@ impl ColorBar<'_> {
             .disable_x_axis()
             .y_labels(8)
             .y_label_formatter(&|v| (self.format)(*v))
-            .y_desc(self.label)
             .label_style((FONT, self.sizes.tick))
-            .axis_desc_style((FONT, self.sizes.axis))
             .draw()
+            .map_err(de)?;
+        // The bar's name reads bottom to top beside its ticks, as a
+        // vertical axis name does (plotters' own right-hand name reads top
+        // to bottom).
+        let (w, h) = area.dim_in_pixel();
+        let name = (FONT, self.sizes.axis)
+            .into_font()
+            .transform(FontTransform::Rotate270)
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        let mid = (self.margins.0 as i32 + h as i32 - self.margins.1 as i32) / 2;
+        area.draw_text(self.label, &name, (w as i32 - 14 - self.pad_right as i32, mid))
             .map_err(de)?;
         let steps = 256;
         bar.draw_series((0..steps).map(|i| {

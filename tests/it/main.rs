@@ -34,6 +34,7 @@ mod pictures;
 mod plots;
 mod props;
 mod regions;
+mod report;
 mod rigidity;
 mod rng;
 mod robust;

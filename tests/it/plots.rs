@@ -247,3 +247,111 @@ fn progress_counts_rise_one_by_one_to_the_total_from_parallel_work() {
     let seen = seen.into_inner().unwrap();
     assert_eq!(seen, (0..=4000).collect::<Vec<_>>());
 }
+
+/// The share of a decoded figure's pixels, in the columns `x0..x1` below
+/// row `top`, that lie within the bounding box of its ink (non-white
+/// pixels): (height share, width share).
+fn ink_extent(img: &image::RgbImage, (x0, x1): (u32, u32), top: u32) -> (f64, f64) {
+    let (mut lo, mut hi) = ((u32::MAX, u32::MAX), (0, 0));
+    for y in top..img.height() {
+        for x in x0..x1 {
+            let p = img.get_pixel(x, y).0;
+            if p.iter().any(|&c| c < 235) {
+                lo = (lo.0.min(x), lo.1.min(y));
+                hi = (hi.0.max(x), hi.1.max(y));
+            }
+        }
+    }
+    (
+        f64::from(hi.1.saturating_sub(lo.1)) / f64::from(img.height() - top),
+        f64::from(hi.0.saturating_sub(lo.0)) / f64::from(x1 - x0),
+    )
+}
+
+#[test]
+fn deformed_fin_panels_fill_the_figure_and_its_links_carry_the_strain_colours() {
+    use raygait::plot::deformed::{DeformedFin, DEFORMED_PHASES};
+    use raygait::plot::kit::{viridis, HEADING_H};
+    let dir = temp_dir("plots-deformed");
+    for (sk, gait) in [("cownose", COWNOSE_TABLE1), ("atlantic", ATLANTIC_TABLE1)] {
+        let skel = skeleton(sk);
+        let fin = DeformedFin::new(&skel, &Gait::from(gait), &DEFORMED_PHASES, sk).expect("fin");
+        let base = dir.join(sk);
+        fin.save(&base).expect("save");
+        let img = image::open(base.with_extension("png")).expect("png").to_rgb8();
+        assert_eq!(img.dimensions(), fin.size());
+        let w = fin.panels_width() / DEFORMED_PHASES.len() as u32;
+        for p in 0..DEFORMED_PHASES.len() as u32 {
+            // Below the heading and the panel's caption line.
+            let (tall, wide) = ink_extent(&img, (p * w, (p + 1) * w), HEADING_H + 34);
+            assert!(tall > 0.7 && wide > 0.75, "{sk} panel {p}: {tall:.2} x {wide:.2}");
+        }
+        // The flap's height against the planform, as drawn: at least a
+        // third once exaggerated, and the factor is said on the figure.
+        let f = fin.exaggeration();
+        assert!(f >= 1.0);
+        let svg = std::fs::read_to_string(base.with_extension("svg")).expect("svg");
+        if f > 1.0 {
+            assert!(svg.contains(&format!("z exaggerated {f}x")), "{sk}");
+        } else {
+            assert!(svg.contains("one scale on all axes"), "{sk}");
+        }
+        // The links are drawn in the strain scale's colours: pixels near
+        // viridis over most of its length.
+        let samples: Vec<[i32; 3]> = (0..32)
+            .map(|i| {
+                let c = viridis(f64::from(i) / 31.0);
+                [c.0, c.1, c.2].map(i32::from)
+            })
+            .collect();
+        let mut hit = [0usize; 32];
+        for p in img.pixels().take((fin.panels_width() * img.height()) as usize) {
+            let q = p.0.map(i32::from);
+            for (i, s) in samples.iter().enumerate() {
+                if (0..3).map(|k| (q[k] - s[k]).abs()).max() < Some(8) {
+                    hit[i] += 1;
+                }
+            }
+        }
+        let spread = hit.iter().filter(|&&n| n > 20).count();
+        assert!(spread >= 8, "{sk}: strain colours seen {hit:?}");
+        assert!(svg.contains("strain at that phase (%)"));
+    }
+}
+
+#[test]
+fn envelope_figure_names_where_the_amplitude_is_and_its_bars_read_upward() {
+    let dir = temp_dir("plots-envelope-label");
+    let (code, _, err) = crate::common::raygait(
+        &[
+            "envelope",
+            "--skeleton",
+            &shipped("data/skeletons/cownose.csv").display().to_string(),
+            "--regions",
+            &shipped("data/regions/cownose.toml").display().to_string(),
+            "--x",
+            "nc:0:1:3",
+            "--y",
+            "ns:0:0.5:2",
+            "--delta-ratio",
+            "0.3448",
+            "--out",
+            &dir.join("env").display().to_string(),
+        ],
+        None,
+    );
+    assert_eq!(code, 0, "{err}");
+    let svg = std::fs::read_to_string(dir.join("env/envelope.svg")).expect("svg");
+    assert!(svg.contains("peak-to-peak at the fin tip (mm)"));
+    assert!(svg.contains("Largest peak-to-peak amplitude at the fin tip"));
+    for name in ["θmax (deg)", "peak-to-peak at the fin tip (mm)"] {
+        let at = svg.find(name).expect(name);
+        let tag = &svg[svg[..at].rfind("<text").expect("text tag")..at];
+        assert!(
+            tag.contains("rotate(270") || tag.contains("rotate(-90"),
+            "{name} reads bottom to top: {tag}"
+        );
+    }
+    let png = image::open(dir.join("env/envelope.png")).expect("png").to_rgb8();
+    assert!(png.width() > 1000);
+}
