@@ -53,14 +53,30 @@ def main() -> None:
         print("matplotlib is not installed: no figure (pip install matplotlib)")
         return
     c = fit.curves(skel, track)
-    fig, axes = plt.subplots(len(c["stations"]), 1, sharex=True, figsize=(7, 9))
-    for ax, station, model, data in zip(axes, c["stations"], c["model"], c["data"]):
+    n = len(c["stations"])
+    cols = 3 if n > 3 else n
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, sharex=True, sharey=True, squeeze=False,
+                             figsize=(4.2 * cols, 3.0 * rows + 1.2), layout="constrained")
+    band = c["band"] or [None] * n
+    for ax, station, model, data, b in zip(axes.flat, c["stations"], c["model"], c["data"], band):
+        if b is not None:
+            lo, hi = zip(*b)
+            ax.fill_between(c["cycle"], lo, hi, color="C1", alpha=0.3, lw=0,
+                            label="95% band of the model")
         ph, z = zip(*data)
-        ax.plot(ph, z, ".", ms=3, color="0.5", label="track")
-        ax.plot(c["cycle"], model, "-", color="C0", label="fitted model")
-        ax.set_ylabel(f"z / chord\nat c={station:.2f}")
-    axes[0].legend(loc="upper right", fontsize="small")
-    axes[-1].set_xlabel("cycle fraction")
+        ax.plot(ph, z, ".", ms=3, color="0.35", label="tracked")
+        ax.plot(c["cycle"], model, "-", color="C3", lw=1.5, label="fitted model")
+        ax.set_title(f"station {station:.2f} of the chord", fontsize="medium")
+        ax.grid(alpha=0.3)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("z / chord")
+    for ax in axes[-1, :]:
+        ax.set_xlabel("gait cycle (fraction)")
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(labels))
     fig.suptitle(f"theta_max {g.theta_max_deg:.2f} deg, Nc {g.nc:.2f}, Ns {g.ns:.2f},"
                  f" delta {g.delta_deg:.2f} deg; nrmse {100 * fit.nrmse:.1f}%")
     import os

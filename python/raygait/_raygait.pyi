@@ -165,7 +165,9 @@ class Fit:
         """The report, as ``raygait fit --json`` prints it."""
     def curves(self, skel: Skeleton, track: Track, points: int = 200) -> Dict[str, Any]:
         """Model and data over one cycle (z / chord), for a figure: keys
-        stations, cycle, model, unconstrained, data."""
+        stations, cycle, model, unconstrained, data, band (per station the
+        95% range of the model over the gait's uncertainty as (low, high)
+        pairs, or None) and band_source."""
 
 def fit(
     request: str,

@@ -34,9 +34,7 @@ fn report(
     if let Some(text) = fit {
         at = at.with_gait(lib(parse_gait(text, std::path::Path::new("<Fit>")))?);
     }
-    let outcome = lib(py.detach(|| {
-        request::answer(&r, &at, &raygait::solvers::progress::quiet)
-    }))?;
+    let outcome = lib(py.detach(|| request::answer(&r, &at, &raygait::solvers::progress::quiet)))?;
     Ok((lib(request::to_json(&outcome.answer))?, outcome.notes))
 }
 

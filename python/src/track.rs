@@ -218,6 +218,8 @@ impl Fit {
         d.set_item("model", c.model)?;
         d.set_item("unconstrained", c.unconstrained)?;
         d.set_item("data", c.data)?;
+        d.set_item("band", c.band)?;
+        d.set_item("band_source", c.band_source)?;
         Ok(d.into_any())
     }
 }

@@ -12,9 +12,7 @@ use crate::error::{Error, Result};
 use crate::model::gait::Gait;
 use crate::model::kinematics::{evaluate, EvalOptions, Workspace};
 use crate::model::skeleton::Skeleton;
-use crate::plot::kit::{
-    de, headed, save, viridis, ColorBar, Figure, FONT, HEADING_H, NORMAL,
-};
+use crate::plot::kit::{de, headed, save, viridis, ColorBar, Figure, FONT, HEADING_H, NORMAL};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -154,7 +152,10 @@ impl DeformedFin {
 
     /// Pixel size (width, height): one panel per phase, side by side.
     pub fn size(&self) -> (u32, u32) {
-        (PANEL_W * self.phases.len() as u32 + BAR_W, PANEL_H + HEADING_H)
+        (
+            PANEL_W * self.phases.len() as u32 + BAR_W,
+            PANEL_H + HEADING_H,
+        )
     }
 
     /// The pixel width of the phase panels (left of the colour bar).
@@ -290,9 +291,17 @@ impl DeformedFin {
             )))
             .map_err(de)?;
         chart
-            .draw_series(self.links[k].iter().zip(&self.strains[k]).map(|(ends, &e)| {
-                PathElement::new(ends.iter().map(swap).collect::<Vec<_>>(), shade(e).stroke_width(3))
-            }))
+            .draw_series(
+                self.links[k]
+                    .iter()
+                    .zip(&self.strains[k])
+                    .map(|(ends, &e)| {
+                        PathElement::new(
+                            ends.iter().map(swap).collect::<Vec<_>>(),
+                            shade(e).stroke_width(3),
+                        )
+                    }),
+            )
             .map_err(de)?;
         let blue = RGBColor(31, 100, 180);
         for r in &self.radials[k] {

@@ -377,7 +377,11 @@ impl Figure for Heatmap<'_> {
             &self.env.theta_grid(),
         )?;
         let (title, unit, fine) = objective_panel(c);
-        self.panel(&panels[1], (&title, &unit, fine), &self.env.objective_grid())?;
+        self.panel(
+            &panels[1],
+            (&title, &unit, fine),
+            &self.env.objective_grid(),
+        )?;
         Ok(())
     }
 }

@@ -276,8 +276,12 @@ impl ColorBar<'_> {
             .color(&BLACK)
             .pos(Pos::new(HPos::Center, VPos::Center));
         let mid = (self.margins.0 as i32 + h as i32 - self.margins.1 as i32) / 2;
-        area.draw_text(self.label, &name, (w as i32 - 14 - self.pad_right as i32, mid))
-            .map_err(de)?;
+        area.draw_text(
+            self.label,
+            &name,
+            (w as i32 - 14 - self.pad_right as i32, mid),
+        )
+        .map_err(de)?;
         let steps = 256;
         bar.draw_series((0..steps).map(|i| {
             let (a, b) = (

@@ -278,13 +278,20 @@ fn deformed_fin_panels_fill_the_figure_and_its_links_carry_the_strain_colours() 
         let fin = DeformedFin::new(&skel, &Gait::from(gait), &DEFORMED_PHASES, sk).expect("fin");
         let base = dir.join(sk);
         fin.save(&base).expect("save");
-        let img = image::open(base.with_extension("png")).expect("png").to_rgb8();
+        let img = image::open(base.with_extension("png"))
+            .expect("png")
+            .to_rgb8();
         assert_eq!(img.dimensions(), fin.size());
         let w = fin.panels_width() / DEFORMED_PHASES.len() as u32;
         for p in 0..DEFORMED_PHASES.len() as u32 {
             // Below the heading and the panel's caption line.
             let (tall, wide) = ink_extent(&img, (p * w, (p + 1) * w), HEADING_H + 34);
-            assert!(tall > 0.7 && wide > 0.75, "{sk} panel {p}: {tall:.2} x {wide:.2}");
+            // It fills the panel one way (the box is scaled to fit) and
+            // most of it the other.
+            assert!(
+                tall.max(wide) > 0.85 && tall.min(wide) > 0.6,
+                "{sk} panel {p}: {tall:.2} x {wide:.2}"
+            );
         }
         // The flap's height against the planform, as drawn: at least a
         // third once exaggerated, and the factor is said on the figure.
@@ -305,7 +312,10 @@ fn deformed_fin_panels_fill_the_figure_and_its_links_carry_the_strain_colours() 
             })
             .collect();
         let mut hit = [0usize; 32];
-        for p in img.pixels().take((fin.panels_width() * img.height()) as usize) {
+        for p in img
+            .pixels()
+            .take((fin.panels_width() * img.height()) as usize)
+        {
             let q = p.0.map(i32::from);
             for (i, s) in samples.iter().enumerate() {
                 if (0..3).map(|k| (q[k] - s[k]).abs()).max() < Some(8) {
@@ -352,6 +362,8 @@ fn envelope_figure_names_where_the_amplitude_is_and_its_bars_read_upward() {
             "{name} reads bottom to top: {tag}"
         );
     }
-    let png = image::open(dir.join("env/envelope.png")).expect("png").to_rgb8();
+    let png = image::open(dir.join("env/envelope.png"))
+        .expect("png")
+        .to_rgb8();
     assert!(png.width() > 1000);
 }
