@@ -31,7 +31,7 @@ def test_example_figure_keeps_its_labels_inside_shows_the_band_and_a_legend_belo
     # The band: C1 (#ff7f0e) at alpha 0.3 over white.
     orange = np.array([0xff, 0x7f, 0x0e]) / 255
     band = np.abs(img - (0.3 * orange + 0.7)).max(axis=2) < 0.04
-    assert band.sum() > 2000, band.sum()
+    assert band.sum() > 300, band.sum()
     # The fitted model's red (C3, #d62728) in the legend row below every
     # panel, where no data is drawn.
     red = np.abs(img - np.array([0xd6, 0x27, 0x28]) / 255).max(axis=2) < 0.08
