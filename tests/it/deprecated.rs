@@ -17,6 +17,8 @@ const CASES: &[(&str, &str, &str, &str)] = &[
         "--skeleton @data/skeletons/cownose.csv --track @data/tracks/cownose.csv --fix nc=0.2,ns=0.2,delta=0.5,phase=0.25 --period 1 --starts 1 {} theta_max=1:2 --json"),
     ("raygait fit", "--dlc-zero-px", "--zero-px",
         "--skeleton @data/skeletons/cownose.csv --track @data/tracks/dlc_example.csv --dlc-map edge1=0.0833,edge2=0.25,edge3=0.4167,edge4=0.5833,edge5=0.75,edge6=0.9167 --px-per-mm 2 --fps 30 {} 400 --fix nc=0.2,ns=0.2,delta=0.5,phase=0.25 --period 1 --starts 1"),
+    ("raygait report", "--dlc-zero-px", "--zero-px",
+        "--skeleton @data/skeletons/cownose.csv --regions @data/regions/cownose.toml --track @data/tracks/dlc_example.csv --dlc-map edge1=0.0833,edge2=0.25,edge3=0.4167,edge4=0.5833,edge5=0.75,edge6=0.9167 --px-per-mm 2 --fps 30 {} 400 --out out"),
     ("raygait track info", "--dlc-zero-px", "--zero-px",
         "--track @data/tracks/dlc_example.csv --dlc-map edge1=0.0833,edge2=0.25,edge3=0.4167,edge4=0.5833,edge5=0.75,edge6=0.9167 --px-per-mm 2 --fps 30 {} 400"),
     ("raygait sensitivity local", "--out-dir", "--out",
