@@ -60,6 +60,7 @@ fn base(command: &str) -> Option<Vec<&'static str>> {
     let steps = ["--steps", "20"];
     let v: Vec<&'static str> = match command {
         "simulate" => [&sk[..], &GAIT, &rg, &steps, &["--json"]].concat(),
+        "report" => [&sk[..], &GAIT, &rg, &steps, &["--out", "{out}", "--json"]].concat(),
         "maxamp" => [
             &sk[..],
             &rg,
