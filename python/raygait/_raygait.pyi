@@ -29,6 +29,7 @@ __all__ = [
     "envelope",
     "answer",
     "request_defaults",
+    "report",
 ]
 
 class Error(Exception):
@@ -240,7 +241,9 @@ class Fit:
     def _repr_html_(self) -> str: ...
     def curves(self, skel: Skeleton, track: Track, points: int = 200) -> Dict[str, Any]:
         """Model and data over one cycle (z / chord), for a figure: keys
-        stations, cycle, model, unconstrained, data."""
+        stations, cycle, model, unconstrained, data, band (per station the
+        95% range of the model over the gait's uncertainty as (low, high)
+        pairs, or None) and band_source."""
 
 def fit(
     request: str,
@@ -330,5 +333,14 @@ def answer(
     :func:`raygait.limits`, :func:`raygait.rigidity`, :func:`raygait.irjp`,
     :func:`raygait.sensitivity_local`, :func:`raygait.sobol` and
     :func:`raygait.morris`."""
+def report(
+    request: str,
+    skel: Skeleton,
+    regions: Regions,
+    track: Optional[Track] = None,
+    fit: Optional[str] = None,
+) -> Tuple[str, List[str]]:
+    """Called by :func:`raygait.report`, which documents the request's keys:
+    the answer's JSON (``report --json``) and the run's notes."""
 def request_defaults(kind: str) -> str:
     """The default request of ``kind`` as JSON (the signatures' defaults)."""

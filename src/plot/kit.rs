@@ -99,15 +99,22 @@ pub fn save(fig: &impl Figure, base: &Path, size: (u32, u32)) -> Result<[PathBuf
 pub fn render(fig: &impl Figure, base: &Path, size: (u32, u32)) -> Result<[(PathBuf, Vec<u8>); 2]> {
     let svg_path = base.with_extension("svg");
     let png_path = base.with_extension("png");
-    register_font(&svg_path)?;
+    let svg = render_svg(fig, &svg_path, size)?;
+    let png = render_png(fig, size).map_err(|e| Error::plot(&png_path, e))?;
+    Ok([(svg_path, svg.into_bytes()), (png_path, png)])
+}
+
+/// Draws `fig` at `size` pixels as SVG text (for a page that inlines it);
+/// `name` labels errors.
+pub fn render_svg(fig: &impl Figure, name: &Path, size: (u32, u32)) -> Result<String> {
+    register_font(name)?;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        fig.draw(&root).map_err(|e| Error::plot(&svg_path, e))?;
-        root.present().map_err(|e| Error::plot(&svg_path, de(e)))?;
+        fig.draw(&root).map_err(|e| Error::plot(name, e))?;
+        root.present().map_err(|e| Error::plot(name, de(e)))?;
     }
-    let png = render_png(fig, size).map_err(|e| Error::plot(&png_path, e))?;
-    Ok([(svg_path, svg.into_bytes()), (png_path, png)])
+    Ok(svg)
 }
 
 /// Draws `fig` into an RGB buffer of `size` pixels and encodes it as PNG.
@@ -256,11 +263,25 @@ impl ColorBar<'_> {
             .disable_x_axis()
             .y_labels(8)
             .y_label_formatter(&|v| (self.format)(*v))
-            .y_desc(self.label)
             .label_style((FONT, self.sizes.tick))
-            .axis_desc_style((FONT, self.sizes.axis))
             .draw()
             .map_err(de)?;
+        // The bar's name reads bottom to top beside its ticks, as a
+        // vertical axis name does (plotters' own right-hand name reads top
+        // to bottom).
+        let (w, h) = area.dim_in_pixel();
+        let name = (FONT, self.sizes.axis)
+            .into_font()
+            .transform(FontTransform::Rotate270)
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        let mid = (self.margins.0 as i32 + h as i32 - self.margins.1 as i32) / 2;
+        area.draw_text(
+            self.label,
+            &name,
+            (w as i32 - 14 - self.pad_right as i32, mid),
+        )
+        .map_err(de)?;
         let steps = 256;
         bar.draw_series((0..steps).map(|i| {
             let (a, b) = (
