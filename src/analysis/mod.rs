@@ -5,14 +5,16 @@
 //! probability that a gait is feasible under gait and tissue uncertainty), [`maxamp`] (the largest feasible
 //! flap), [`envelope`] (maxamp over a grid of two gait inputs),
 //! [`sensitivity`] (IRJP and gait sensitivity: local, Sobol, Morris),
-//! [`tensile`] (regional failure limits from tensile tests) and
-//! [`rigidity`] (the rigid-segment check). [`space`] is the gait space
+//! [`tensile`] (regional failure limits from tensile tests),
+//! [`rigidity`] (the rigid-segment check) and [`design`] (the joint pattern
+//! that maximizes a maxamp objective). [`space`] is the gait space
 //! that maxamp and envelope search.
 //!
 //! May use: `crate::model`, `crate::geometry`, `crate::synth`,
 //! `crate::solvers`, `crate::error`. Never files, figures or the CLI.
 
 pub mod amplitude;
+pub mod design;
 pub mod envelope;
 pub mod feasibility;
 pub mod fit;

@@ -20,6 +20,7 @@
 //! A command that writes several files into one folder stages them with an
 //! [`OutputSet`], so the folder holds either the old set or the new one.
 
+pub mod design;
 pub mod envelope;
 pub mod gait;
 pub mod outputs;

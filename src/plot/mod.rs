@@ -9,6 +9,7 @@
 //! writer) and `error`; it knows nothing of studies or the CLI.
 
 pub mod deformed;
+pub mod design;
 pub mod envelope;
 pub mod fit;
 pub mod kit;

@@ -160,7 +160,9 @@ impl SynthParams {
         })
     }
 
-    fn check(&self) -> Result<()> {
+    /// Refuses a parameter outside the generator's domain (the checks
+    /// [`generate`] makes first).
+    pub(crate) fn check(&self) -> Result<()> {
         let pos = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
