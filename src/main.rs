@@ -28,6 +28,10 @@ enum Command {
     /// The largest feasible flap: maximize the peak-to-peak amplitude at the
     /// fin tip (or a chord station) subject to every link's strain limit.
     Maxamp(cli::maxamp::MaxampArgs),
+    /// Design the fin: the joint pattern (IRJP angle and spacing, pivot,
+    /// segment length, radials) of a synthetic skeleton that maximizes the
+    /// maxamp objective within the strain limits.
+    Design(Box<cli::design::DesignArgs>),
     /// Envelopes: the largest feasible theta_max and amplitude over a grid of
     /// two gait inputs (resumable, shardable); `merge` and `query` subcommands.
     Envelope(Box<cli::envelope::EnvelopeArgs>),
@@ -84,6 +88,7 @@ fn main() -> ExitCode {
     let result = match parsed.command {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Maxamp(a) => cli::maxamp::run(a),
+        Command::Design(a) => cli::design::run(*a),
         Command::Envelope(a) => cli::envelope::run(*a),
         Command::Run {
             problem,

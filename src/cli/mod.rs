@@ -5,6 +5,7 @@
 //! May use: every layer of the library (`raygait::...`); nothing uses it.
 
 pub mod deprecated;
+pub mod design;
 pub mod envelope;
 pub mod fit;
 pub mod hydro;
@@ -48,6 +49,7 @@ pub fn run_problem(
         raygait::studies::problem::Problem::Calibrate(_) => "samples",
         raygait::studies::problem::Problem::Coverage(_) => "replicates",
         raygait::studies::problem::Problem::Pareto(_) => "solves",
+        raygait::studies::problem::Problem::Design(_) => "solves",
         _ => "evaluations",
     };
     let lines = progress::with_bar(unit, |p| {

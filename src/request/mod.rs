@@ -26,6 +26,7 @@ mod lists;
 mod pieces;
 mod place;
 
+pub mod design;
 pub mod fit;
 pub mod global;
 pub mod hydro;

@@ -96,7 +96,7 @@ impl Answer for SkeletonSynthAnswer {
 impl SkeletonSynthRequest {
     /// The preset's parameters with the overrides, and the command that
     /// remakes the skeleton (its `--out-file` appended by the caller).
-    fn params(&self) -> Result<(SynthParams, String)> {
+    pub(crate) fn params(&self) -> Result<(SynthParams, String)> {
         let name = self.preset.as_deref().ok_or_else(|| {
             Error::setting("preset", format!("name a preset: {}", PRESETS.join(", ")))
         })?;

@@ -9,8 +9,8 @@ use crate::error::{toml_error, Error, InputError, Result};
 use crate::request::global::{MorrisRequest, SobolRequest};
 use crate::request::sensitivity::LocalRequest;
 use crate::request::{
-    self, fit::FitRequest, hydro::HydroRequest, maxamp::MaxampRequest, simulate::SimulateRequest,
-    Answer, Place, Request,
+    self, design::DesignRequest, fit::FitRequest, hydro::HydroRequest, maxamp::MaxampRequest,
+    simulate::SimulateRequest, Answer, Place, Request,
 };
 use crate::request::{
     envelope::query::EnvelopeQueryRequest, envelope::EnvelopeRequest, irjp::IrjpRequest,
@@ -90,6 +90,10 @@ pub enum Problem {
     /// [`crate::request::from_toml`]).
     #[serde(skip)]
     Pareto(Box<ParetoRequest>),
+    /// The joint pattern that maximizes a maxamp objective (read by
+    /// [`crate::request::from_toml`]).
+    #[serde(skip)]
+    Design(Box<DesignRequest>),
 }
 
 /// A problem file read from disk, with its folder for relative paths.
@@ -126,6 +130,7 @@ pub fn parse_problem(text: &str, file: &Path) -> Result<LoadedProblem> {
         Some(EnvelopeRequest::KIND) => Problem::Envelope(Box::new(request::from_toml(text, file)?)),
         Some(EnvelopeQueryRequest::KIND) => Problem::EnvelopeQuery(request::from_toml(text, file)?),
         Some(ParetoRequest::KIND) => Problem::Pareto(Box::new(request::from_toml(text, file)?)),
+        Some(DesignRequest::KIND) => Problem::Design(Box::new(request::from_toml(text, file)?)),
         _ => {
             let study = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
             refuse_unknown_study_keys(&study, text, file)?;
@@ -199,6 +204,7 @@ pub fn run_problem_with(lp: &LoadedProblem, progress: OnProgress<'_>) -> Result<
         Problem::Coverage(p) => crate::studies::coverage::run_coverage(&lp.file, p, progress),
         Problem::EnvelopeQuery(r) => run_request(lp, r, progress),
         Problem::Pareto(r) => run_request(lp, r.as_ref(), progress),
+        Problem::Design(r) => run_request(lp, r.as_ref(), progress),
     }
 }
 
@@ -224,6 +230,7 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
         Problem::Envelope(r) => request_json(lp, r.as_ref()),
         Problem::EnvelopeQuery(r) => request_json(lp, r),
         Problem::Pareto(r) => request_json(lp, r.as_ref()),
+        Problem::Design(r) => request_json(lp, r.as_ref()),
         Problem::Findings(p) => {
             let (report, _) = crate::studies::findings::run_findings(&lp.file, p)?;
             Ok((crate::studies::experiments::json(&report)?, Vec::new()))
@@ -233,7 +240,7 @@ pub fn run_problem_json(lp: &LoadedProblem) -> Result<(String, Vec<String>)> {
             None,
             InputError::other(
                 None,
-                "`run --json` prints the report of the request kinds (simulate, hydro, fit, maxamp, limits, rigidity, irjp, skeleton_synth, track_synth, sensitivity, sobol, morris, envelope, envelope_query, pareto) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
+                "`run --json` prints the report of the request kinds (simulate, hydro, fit, maxamp, limits, rigidity, irjp, skeleton_synth, track_synth, sensitivity, sobol, morris, envelope, envelope_query, pareto, design) and of `kind = \"findings\"`; this kind writes its JSON to its output folder",
             ),
         )),
     }

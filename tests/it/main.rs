@@ -8,6 +8,7 @@ mod core_input;
 mod core_model;
 mod coverage;
 mod deprecated;
+mod design;
 mod docs;
 mod domain;
 mod doors;
