@@ -43,6 +43,7 @@ from ._answer import (
     _path,
     _paths,
 )
+from ._design import design
 from ._synth import skeleton_synth, track_synth
 
 __all__ = [
@@ -57,6 +58,7 @@ __all__ = [
     "Skeleton",
     "Track",
     "Verdict",
+    "design",
     "envelope",
     "feasible_probability",
     "fit",

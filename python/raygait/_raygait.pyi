@@ -248,3 +248,7 @@ def answer(
     :func:`raygait.morris`."""
 def request_defaults(kind: str) -> str:
     """The default request of ``kind`` as JSON (the signatures' defaults)."""
+def design(request: str, regions: Optional[Regions] = None) -> Tuple[str, List[str]]:
+    """Answers the design request given as JSON; called by :func:`raygait.design`."""
+def design_defaults() -> str:
+    """The default design request as JSON (the signature's defaults)."""

@@ -8,6 +8,7 @@
 //! reports, so `to_dict()` equals the CLI's `--json` object.
 
 mod ask;
+mod design;
 mod fin;
 mod sweep;
 mod track;
@@ -81,5 +82,6 @@ fn _raygait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     fin::register(m)?;
     track::register(m)?;
     sweep::register(m)?;
+    design::register(m)?;
     Ok(())
 }
