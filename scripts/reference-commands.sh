@@ -10,6 +10,7 @@ cmds="simulate
 run
 fit
 maxamp
+design
 envelope
 envelope merge
 envelope query

@@ -10,6 +10,7 @@ use crate::doors::{three_doors, unshipped, Flags};
 use clap::{CommandFactory, Parser};
 use raygait::io::skeleton::read_skeleton;
 use raygait::model::skeleton::SkeletonOptions;
+use raygait::request::design::DesignRequest;
 use raygait::request::irjp::IrjpRequest;
 use raygait::request::limits::LimitsRequest;
 use raygait::request::rigidity::RigidityRequest;
@@ -234,6 +235,10 @@ where
 
 #[test]
 fn clap_defaults_are_the_request_defaults() {
+    defaults_hold::<DesignRequest>(&["--preset", "cownose", "--vary", "radials=20:30"], |r| {
+        r.preset = Some("cownose".into());
+        r.vary = vec!["radials=20:30".parse().expect("a bound")];
+    });
     defaults_hold::<LimitsRequest>(&["--tests", "t", "--sites", "s.toml"], |r| {
         r.tests = vec!["t".into()];
         r.sites = vec!["s.toml".into()];
@@ -274,4 +279,5 @@ fn problem_keys_are_the_long_flags_in_snake_case() {
     keys_are_flags::<IrjpRequest>();
     keys_are_flags::<SkeletonSynthRequest>();
     keys_are_flags::<TrackSynthRequest>();
+    keys_are_flags::<DesignRequest>();
 }
