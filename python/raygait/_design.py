@@ -69,7 +69,8 @@ def design(
         "root_x": None if root_x is None else float(root_x),
         "tip_v": None if tip_v is None else float(tip_v),
         "vary": {k: [float(v[0]), float(v[1])] for k, v in vary.items()},
-        "regions": None if held is not None or regions is None else os.fspath(regions),
+        "regions": (None if regions is None or isinstance(regions, Regions)
+                    else os.fspath(regions)),
         "level": float(level),
         "uniform_limit": None if uniform_limit is None else float(uniform_limit),
         "target": target,

@@ -57,7 +57,12 @@ pub struct DesignRequest {
     pub limits: LimitsSpec,
     /// One strain limit (fraction, 0.05 = 5%) for every link, an
     /// artificial fin's material, instead of a region file.
-    #[arg(long, value_name = "STRAIN", conflicts_with = "regions")]
+    #[arg(
+        long,
+        value_name = "STRAIN",
+        conflicts_with = "regions",
+        allow_hyphen_values = true
+    )]
     pub uniform_limit: Option<f64>,
     /// The point whose amplitude counts: `tip` or `station:C`.
     #[arg(long, default_value = "tip")]

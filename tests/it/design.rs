@@ -305,6 +305,8 @@ fn bad_bounds_an_empty_space_and_an_infeasible_baseline_are_refused_clearly() {
             "irjp_alpha=0:10",
             "--fix",
             "nc=0.2,ns=0.2",
+            "--delta-ratio",
+            "0.3448",
             "--bounds",
             "theta_max=2:2.5",
         ],
