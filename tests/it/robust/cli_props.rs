@@ -60,6 +60,15 @@ fn base(command: &str) -> Option<Vec<&'static str>> {
     let steps = ["--steps", "20"];
     let v: Vec<&'static str> = match command {
         "simulate" => [&sk[..], &GAIT, &rg, &steps, &["--json"]].concat(),
+        "design" => [
+            &["--preset", "cownose", "--vary", "irjp_alpha=0:10"][..],
+            &rg,
+            &["--fix", "nc=0.2,ns=0.2", "--grid", "2", "--starts", "1"],
+            &["--max-iters", "3", "--draws", "2"],
+            &steps,
+            &["--json"],
+        ]
+        .concat(),
         "maxamp" => [
             &sk[..],
             &rg,
