@@ -49,6 +49,7 @@ from ._answer import (
     _path,
     _paths,
 )
+from ._design import design
 from ._synth import skeleton_synth, track_synth
 from ._tracks import (
     ConvergenceWarning,
@@ -74,6 +75,7 @@ __all__ = [
     "Skeleton",
     "Track",
     "Verdict",
+    "design",
     "envelope",
     "feasible_probability",
     "fit",

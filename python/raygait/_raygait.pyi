@@ -30,6 +30,7 @@ __all__ = [
     "answer",
     "request_defaults",
     "report",
+    "design",
 ]
 
 class Error(Exception):
@@ -344,3 +345,7 @@ def report(
     the answer's JSON (``report --json``) and the run's notes."""
 def request_defaults(kind: str) -> str:
     """The default request of ``kind`` as JSON (the signatures' defaults)."""
+def design(request: str, regions: Optional[Regions] = None) -> Tuple[str, List[str]]:
+    """Answers the design request given as JSON; called by :func:`raygait.design`."""
+def design_defaults() -> str:
+    """The default design request as JSON (the signature's defaults)."""

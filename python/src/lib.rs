@@ -8,6 +8,7 @@
 //! reports, so `to_dict()` equals the CLI's `--json` object.
 
 mod ask;
+mod design;
 mod fin;
 mod report;
 mod sweep;
@@ -198,5 +199,6 @@ fn _raygait(m: &Bound<'_, PyModule>) -> PyResult<()> {
     track::register(m)?;
     sweep::register(m)?;
     report::register(m)?;
+    design::register(m)?;
     Ok(())
 }
