@@ -464,7 +464,7 @@ impl Request for DesignRequest {
         let synth = self.synth(Some((&space, &result.x)));
         let (params, mut command) = synth.params()?;
         let skel = generate(&params)?;
-        let folder = at.output_dir(&self.report.out);
+        let folder = at.output_dir(&self.report.out)?;
         let skeleton_file = folder.as_ref().map(|d| d.join("skeleton.csv"));
         let robust = (rs.draws > 0)
             .then(|| robustness(&skel, &result.inner.gait, result.value, &inner, &rs))

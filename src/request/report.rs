@@ -370,7 +370,7 @@ impl Request for ReportRequest {
     }
 
     fn run(&self, at: &Place, _progress: OnProgress<'_>) -> Result<Outcome<ReportAnswer>> {
-        let dir = at.output_dir(&self.report.out).ok_or_else(|| {
+        let dir = at.output_dir(&self.report.out)?.ok_or_else(|| {
             Error::setting(
                 "out",
                 "name the folder to write report.html into (--out DIR)",
@@ -410,10 +410,9 @@ impl Request for ReportRequest {
             }
             None => None,
         };
-        let title = self.report.shown_title().map_or_else(
-            || format!("{}: one gait against its regional limits", self.fin.name()),
-            str::to_string,
-        );
+        let title = self.report.shown_title().unwrap_or_else(|| {
+            format!("{}: one gait against its regional limits", self.fin.name())
+        });
         let map = StrainMap::new(&skel, &ws, Some((&set, &limits)), self.color_by, &title)?;
         let strain_map_svg = render_svg(&map, Path::new("strain_map.svg"), map.size())?;
         let content = ReportContent {

@@ -130,7 +130,7 @@ impl Request for EnvelopeReportRequest {
         let set = RegionSet::read(&at.input("regions", &reg_path)?)?;
         let limits = Limits::new(&skel, &set, c.level)?;
         let scene = FinScene::new(&skel, Some(&limits));
-        let dir = at.output_dir(&self.report.out).ok_or_else(|| {
+        let dir = at.output_dir(&self.report.out)?.ok_or_else(|| {
             Error::setting(
                 "out",
                 "name the folder to write report.html into (--out DIR)",
@@ -152,10 +152,10 @@ impl Request for EnvelopeReportRequest {
             }
         }
         command.push_str(&format!(" --out {}", quote_path(&dir)));
-        let title = self.report.shown_title().map_or_else(
-            || format!("{}: envelope of the largest feasible flap", fin.name()),
-            str::to_string,
-        );
+        let title = self
+            .report
+            .shown_title()
+            .unwrap_or_else(|| format!("{}: envelope of the largest feasible flap", fin.name()));
         let html = envelope_page(&env, &scene, &inputs, &command, &title)?;
         let out = OutputSet::open(&dir)?;
         notes.extend(out.warning_lines());

@@ -3,6 +3,7 @@
 //! gauge lengths and the track generator's values have documented ranges,
 //! and a refused envelope run leaves no checkpoint behind.
 
+use super::refused;
 use crate::common::{raygait, shipped, skeleton, temp_dir};
 use raygait::analysis::envelope::{EnvelopeSetup, Study};
 use raygait::analysis::hydro::{estimate, FlowConditions, HydroSettings, HydroWorkspace};
@@ -15,17 +16,6 @@ use raygait::model::regions::RegionSet;
 use raygait::solvers::progress::quiet;
 use raygait::Gait;
 use std::path::Path;
-
-/// Runs raygait and asserts a clean refusal (exit 1, no panic) whose
-/// message holds every one of `says`.
-fn refused(args: &[&str], says: &[&str]) {
-    let (code, _, err) = raygait(args, None);
-    assert_eq!(code, 1, "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for s in says {
-        assert!(err.contains(s), "{args:?}: `{s}` not in {err}");
-    }
-}
 
 #[test]
 fn two_radials_make_a_skeleton_for_every_preset_and_planform() {

@@ -41,7 +41,7 @@ pub(super) const HOSTILE: [&str; 11] = [
 /// on speed (the base lines end within seconds).
 pub(super) const HANG: Duration = Duration::from_secs(300);
 
-const GAIT: [&str; 8] = [
+pub(super) const GAIT: [&str; 8] = [
     "--theta-max",
     "1.45",
     "--nc",

@@ -23,6 +23,18 @@ use raygait::studies::problem::load_problem;
 use std::path::Path;
 use std::process::Stdio;
 
+/// Runs raygait and asserts a clean refusal (exit 1, no panic, nothing on
+/// stdout) whose message holds every one of `says`; returns the message.
+fn refused(args: &[&str], says: &[&str]) -> String {
+    let (code, out, err) = crate::common::raygait(args, None);
+    assert_eq!((code, out.as_str()), (1, ""), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for s in says {
+        assert!(err.contains(s), "{args:?}: `{s}` not in {err}");
+    }
+    err
+}
+
 fn problem_error(name: &str) -> (InputError, String) {
     let e = load_problem(&shipped(&format!("tests/data/bad/{name}")))
         .and_then(|lp| raygait::studies::problem::run_problem(&lp).map(|_| ()))

@@ -6,6 +6,7 @@
 //! file, a station as rest plane, a problem writing into its own folder,
 //! escape sequences in a title, a skeleton in metres).
 
+use super::refused;
 use crate::common::{raygait, shipped, temp_dir};
 use std::path::Path;
 
@@ -19,27 +20,7 @@ fn leak(s: &str) -> &'static str {
 }
 
 fn gait_flags() -> Vec<&'static str> {
-    vec![
-        "--theta-max",
-        "1.45",
-        "--nc",
-        "0.2",
-        "--ns",
-        "0.2",
-        "--delta",
-        "0.5",
-    ]
-}
-
-/// Runs raygait and expects exit 1, nothing on stdout, and every one of
-/// `says` in the message; returns the message.
-fn refused(args: &[&str], says: &[&str]) -> String {
-    let (code, out, err) = raygait(args, None);
-    assert_eq!((code, out.as_str()), (1, ""), "{args:?}: {err}");
-    for w in says {
-        assert!(err.contains(w), "{args:?}: `{w}` not in: {err}");
-    }
-    err
+    super::cli_props::GAIT.to_vec()
 }
 
 #[test]
