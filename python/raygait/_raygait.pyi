@@ -31,6 +31,7 @@ __all__ = [
     "request_defaults",
     "report",
     "design",
+    "design_defaults",
 ]
 
 class Error(Exception):
