@@ -152,25 +152,20 @@ fn polygon_vertices_are_bounded_and_a_file_at_the_bounds_validates_quickly() {
     );
 }
 
-fn hydro(flow: &[&str]) -> Vec<String> {
+/// `command` (its words) on the shipped cownose at the Table 1 gait, then
+/// `extra`.
+fn on_cownose(command: &[&str], extra: &[&str]) -> Vec<String> {
     let sk = shipped("data/skeletons/cownose.csv").display().to_string();
-    let mut v: Vec<String> = [
-        "hydro",
-        "--skeleton",
-        &sk,
-        "--theta-max",
-        "1.45",
-        "--nc",
-        "0.2",
-        "--ns",
-        "0.2",
-        "--delta",
-        "0.5",
-    ]
-    .map(String::from)
-    .to_vec();
-    v.extend(flow.iter().map(|s| s.to_string()));
-    v
+    let head = command.iter().copied().chain(["--skeleton", sk.as_str()]);
+    let gait = super::cli_props::GAIT.into_iter();
+    head.chain(gait)
+        .chain(extra.iter().copied())
+        .map(String::from)
+        .collect()
+}
+
+fn hydro(flow: &[&str]) -> Vec<String> {
+    on_cownose(&["hydro"], flow)
 }
 
 #[test]
@@ -314,25 +309,7 @@ fn gauge_lengths_outside_a_plausible_range_are_refused_at_their_line() {
 }
 
 fn track_synth(extra: &[&str]) -> Vec<String> {
-    let sk = shipped("data/skeletons/cownose.csv").display().to_string();
-    let mut v: Vec<String> = [
-        "track",
-        "synth",
-        "--skeleton",
-        &sk,
-        "--theta-max",
-        "1.45",
-        "--nc",
-        "0.2",
-        "--ns",
-        "0.2",
-        "--delta",
-        "0.5",
-    ]
-    .map(String::from)
-    .to_vec();
-    v.extend(extra.iter().map(|s| s.to_string()));
-    v
+    on_cownose(&["track", "synth"], extra)
 }
 
 #[test]
